@@ -1,0 +1,105 @@
+// `rockcal bench`: the default UCS test at w/d = 45 (about 4000 particles), timed. Reports
+// particle-steps per second for 1 thread (the baseline, measured in the same run) and for
+// --threads N, their ratio, contacts per particle, steps to failure and wall time, and appends
+// a row to a per-machine CSV.
+#include <spdlog/fmt/fmt.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "rockcal/solver/lab_test.hpp"
+#include "rockcal/solver/specimen.hpp"
+#include "scene_file.hpp"
+
+namespace rockcal::cli {
+namespace {
+
+struct BenchArgs {
+  int threads = 2;
+  double width_over_d = 45.0;
+  std::string csv_dir = "bench/results";
+  std::string scene_path;
+  bool skip_baseline = false;
+};
+
+struct Timing {
+  int threads;
+  double rate;  // particle-steps per second
+  solver::LabResult result;
+};
+
+Timing time_run(const solver::Specimen& sp, const Scene& scene, int threads) {
+  solver::RunControl rc = scene.run;
+  rc.threads = threads;
+  rc.progress = false;
+  solver::LoadingOptions load = scene.loading;
+  load.kind = solver::LabTestKind::kUniaxialCompression;
+  Timing t{threads, 0.0, solver::run_lab_test(sp, scene.flat_joint, load, rc)};
+  t.rate = double(t.result.steps) * double(t.result.particle_count) / t.result.wall_seconds;
+  return t;
+}
+
+int execute(const BenchArgs& a) {
+  Scene scene = a.scene_path.empty() ? Scene{} : read_scene(a.scene_path);
+  scene.specimen.width_over_d = a.width_over_d;
+  validate_scene(scene);
+  const auto g0 = std::chrono::steady_clock::now();
+  const solver::Specimen sp =
+      solver::generate_specimen(scene.specimen, scene.flat_joint, scene.run);
+  const double genesis =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
+  std::vector<Timing> timings;
+  if (!a.skip_baseline || a.threads == 1) timings.push_back(time_run(sp, scene, 1));
+  if (a.threads != 1) timings.push_back(time_run(sp, scene, a.threads));
+  char host[256] = "unknown";
+  gethostname(host, sizeof host);
+  std::filesystem::create_directories(a.csv_dir);
+  const std::string csv = a.csv_dir + "/" + host + ".csv";
+  const bool fresh = !std::filesystem::exists(csv);
+  std::ofstream out(csv, std::ios::app);
+  if (fresh)
+    out << "date,version,width_over_d,particles,threads,particle_steps_per_s,speedup_vs_1,"
+           "contacts_per_particle,steps,test_seconds,genesis_seconds,UCS_MPa\n";
+  const double base = timings.front().rate;
+  const std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
+  for (const Timing& t : timings) {
+    const auto& r = t.result;
+    std::cout << fmt::format(
+        "bench: threads {}  {:.3g} particle-steps/s  ({:.2f}x vs 1 thread)  particles {}  "
+        "contacts/particle {:.2f}  steps to failure {}  test {:.2f} s  genesis {:.2f} s  "
+        "UCS {:.2f} MPa [{}]\n",
+        t.threads, t.rate, t.rate / base, r.particle_count, r.contacts_per_particle, r.steps,
+        r.wall_seconds, genesis, r.peak_stress / 1e6, solver::to_string(r.status));
+    out << date << ',' << ROCKCAL_VERSION << ',' << a.width_over_d << ',' << r.particle_count << ','
+        << t.threads << ',' << t.rate << ',' << t.rate / base << ',' << r.contacts_per_particle
+        << ',' << r.steps << ',' << r.wall_seconds << ',' << genesis << ',' << r.peak_stress / 1e6
+        << '\n';
+  }
+  std::cout << "bench: results appended to " << csv << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand("bench",
+                                     "Time the default UCS test (1 thread baseline and "
+                                     "--threads N in the same run)");
+  cmd->add_option("--threads", args->threads, "threads for the measured run")
+      ->check(CLI::Range(1, 256));
+  cmd->add_option("--wd", args->width_over_d, "width over median diameter");
+  cmd->add_option("--scene", args->scene_path, "scene TOML (default: built-in Hawkesbury)");
+  cmd->add_option("--csv-dir", args->csv_dir, "where the per-machine CSV goes");
+  cmd->add_flag("--skip-baseline", args->skip_baseline, "do not run the 1-thread baseline");
+  cmd->callback([args]() { execute(*args); });
+}
+
+}  // namespace rockcal::cli

@@ -1,0 +1,11 @@
+// Subcommands of the rockcal executable; each registers its flags on a CLI11 app.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace rockcal::cli {
+
+void add_run_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+
+}  // namespace rockcal::cli

@@ -1,0 +1,43 @@
+// rockcal: calibration of flat-joint bonded-particle models.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "commands.hpp"
+#include "scene_file.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"rockcal: 2D flat-joint DEM lab tests and micro-parameter calibration"};
+  app.require_subcommand(1);
+  int verbosity = 0;
+  bool quiet = false;
+  app.add_flag("-v,--verbose", verbosity, "more log output (-v info, -vv debug)");
+  app.add_flag("-q,--quiet", quiet, "errors only");
+  app.parse_complete_callback([&]() {
+    spdlog::set_default_logger(spdlog::stderr_color_mt("rockcal"));
+    spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+    spdlog::set_level(quiet            ? spdlog::level::err
+                      : verbosity >= 2 ? spdlog::level::debug
+                      : verbosity == 1 ? spdlog::level::info
+                                       : spdlog::level::warn);
+  });
+  rockcal::cli::add_run_command(app);
+  rockcal::cli::add_bench_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const rockcal::cli::InputError& e) {
+    std::cerr << "rockcal: input error: " << e.what() << "\n";
+    return 3;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "rockcal: invalid input: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "rockcal: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,183 @@
+#include "scene_file.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+namespace rockcal::cli {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// One key of a table: how to store it, with its unit factor.
+struct Key {
+  std::function<void(const toml::node&, const std::string& where)> read;
+};
+
+double number(const toml::node& n, const std::string& where) {
+  if (auto v = n.value<double>()) {
+    if (!std::isfinite(*v)) throw InputError(where + " must be a finite number");
+    return *v;
+  }
+  throw InputError(where + " must be a number");
+}
+
+Key real(double& target, double factor = 1.0) {
+  return {[&target, factor](const toml::node& n, const std::string& w) {
+    target = number(n, w) * factor;
+  }};
+}
+Key integer(int& target) {
+  return {[&target](const toml::node& n, const std::string& w) {
+    auto v = n.value<std::int64_t>();
+    if (!v || !n.is_integer()) throw InputError(w + " must be an integer");
+    target = int(*v);
+  }};
+}
+Key seed(std::uint64_t& target) {
+  return {[&target](const toml::node& n, const std::string& w) {
+    auto v = n.value<std::int64_t>();
+    if (!v || !n.is_integer() || *v < 0) throw InputError(w + " must be a non-negative integer");
+    target = std::uint64_t(*v);
+  }};
+}
+Key boolean(bool& target) {
+  return {[&target](const toml::node& n, const std::string& w) {
+    auto v = n.value<bool>();
+    if (!v) throw InputError(w + " must be true or false");
+    target = *v;
+  }};
+}
+
+void read_table(const toml::table& root, const std::string& file, const std::string& name,
+                const std::map<std::string, Key>& keys) {
+  const toml::node* node = root.get(name);
+  if (!node) return;
+  const toml::table* table = node->as_table();
+  if (!table) throw InputError(file + ": [" + name + "] must be a table");
+  for (const auto& [k, v] : *table) {
+    const std::string key(k.str());
+    auto it = keys.find(key);
+    if (it == keys.end()) {
+      std::string allowed;
+      for (const auto& [a, _] : keys) allowed += (allowed.empty() ? "" : ", ") + a;
+      throw InputError(file + ": unknown key " + name + "." + key + " (allowed: " + allowed + ")");
+    }
+    it->second.read(v, file + ": " + name + "." + key);
+  }
+}
+
+}  // namespace
+
+void validate_scene(const Scene& s) {
+  for (const std::string& e :
+       {s.specimen.validate(), s.flat_joint.validate(), s.loading.validate(), s.run.validate()})
+    if (!e.empty()) throw InputError(s.source + ": " + e + " (SI units inside; see README)");
+}
+
+Scene read_scene(const std::string& path) {
+  Scene s;
+  s.source = path;
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream m;
+    m << path << ":" << e.source().begin.line << ": " << e.description();
+    throw InputError(m.str());
+  }
+  for (const auto& [k, v] : root) {
+    const std::string key(k.str());
+    if (key != "specimen" && key != "flat_joint" && key != "test" && key != "run")
+      throw InputError(path + ": unknown table [" + key +
+                       "] (allowed: specimen, flat_joint, test, run)");
+  }
+  auto& sp = s.specimen;
+  read_table(root, path, "specimen",
+             {{"width_mm", real(sp.width, 1e-3)},
+              {"height_mm", real(sp.height, 1e-3)},
+              {"width_over_d", real(sp.width_over_d)},
+              {"radius_ratio", real(sp.radius_ratio)},
+              {"porosity", real(sp.porosity)},
+              {"density_kg_m3", real(sp.density)},
+              {"installation_gap_ratio", real(sp.installation_gap_ratio)},
+              {"seating_stress_MPa", real(sp.seating_stress, 1e6)},
+              {"min_contacts", integer(sp.min_contacts)},
+              {"seed", seed(sp.seed)}});
+  auto& fj = s.flat_joint;
+  read_table(root, path, "flat_joint",
+             {{"E_star_GPa", real(fj.E_star, 1e9)},
+              {"stiffness_ratio", real(fj.stiffness_ratio)},
+              {"tensile_strength_MPa", real(fj.tensile_strength, 1e6)},
+              {"cohesion_MPa", real(fj.cohesion, 1e6)},
+              {"friction_angle_deg", real(fj.friction_angle, kDeg)},
+              {"friction", real(fj.friction)},
+              {"element_count", integer(fj.element_count)},
+              {"radius_multiplier", real(fj.radius_multiplier)},
+              {"wall_E_star_GPa", real(fj.wall_E_star, 1e9)}});
+  auto& ld = s.loading;
+  std::string kind;
+  read_table(root, path, "test",
+             {{"kind", {[&kind](const toml::node& n, const std::string& w) {
+                 auto v = n.value<std::string>();
+                 if (!v || (*v != "ucs" && *v != "tension"))
+                   throw InputError(w + " must be \"ucs\" or \"tension\"");
+                 kind = *v;
+               }}},
+              {"platen_velocity_m_s", real(ld.platen_velocity)},
+              {"strain_rate_per_s", real(ld.strain_rate)},
+              {"stop_fraction", real(ld.stop_fraction)},
+              {"max_strain", real(ld.max_strain)},
+              {"grip_fraction", real(ld.grip_fraction)},
+              {"sample_strain", real(ld.sample_strain)},
+              {"modulus_low", real(ld.modulus_low)},
+              {"modulus_high", real(ld.modulus_high)}});
+  if (kind == "tension") ld.kind = solver::LabTestKind::kDirectTension;
+  auto& rc = s.run;
+  read_table(root, path, "run",
+             {{"local_damping", real(rc.local_damping)},
+              {"timestep_safety", real(rc.timestep_safety)},
+              {"density_scaling", real(rc.density_scaling)},
+              {"threads", integer(rc.threads)},
+              {"record_cracks", boolean(rc.record_cracks)}});
+  validate_scene(s);
+  return s;
+}
+
+std::string scene_to_toml(const Scene& s) {
+  std::ostringstream o;
+  o.precision(12);
+  const auto& sp = s.specimen;
+  const auto& fj = s.flat_joint;
+  const auto& ld = s.loading;
+  const auto& rc = s.run;
+  o << "[specimen]\nwidth_mm = " << sp.width * 1e3 << "\nheight_mm = " << sp.height * 1e3
+    << "\nwidth_over_d = " << sp.width_over_d << "\nradius_ratio = " << sp.radius_ratio
+    << "\nporosity = " << sp.porosity << "\ndensity_kg_m3 = " << sp.density
+    << "\ninstallation_gap_ratio = " << sp.installation_gap_ratio
+    << "\nseating_stress_MPa = " << sp.seating_stress / 1e6
+    << "\nmin_contacts = " << sp.min_contacts << "\nseed = " << sp.seed << "\n\n";
+  o << "[flat_joint]\nE_star_GPa = " << fj.E_star / 1e9
+    << "\nstiffness_ratio = " << fj.stiffness_ratio
+    << "\ntensile_strength_MPa = " << fj.tensile_strength / 1e6
+    << "\ncohesion_MPa = " << fj.cohesion / 1e6
+    << "\nfriction_angle_deg = " << fj.friction_angle / kDeg << "\nfriction = " << fj.friction
+    << "\nelement_count = " << fj.element_count << "\nradius_multiplier = " << fj.radius_multiplier
+    << "\nwall_E_star_GPa = " << fj.wall_E_star / 1e9 << "\n\n";
+  o << "[test]\nkind = \"" << (ld.kind == solver::LabTestKind::kDirectTension ? "tension" : "ucs")
+    << "\"\nplaten_velocity_m_s = " << ld.platen_velocity
+    << "\nstrain_rate_per_s = " << ld.strain_rate << "\nstop_fraction = " << ld.stop_fraction
+    << "\nmax_strain = " << ld.max_strain << "\ngrip_fraction = " << ld.grip_fraction
+    << "\nsample_strain = " << ld.sample_strain << "\nmodulus_low = " << ld.modulus_low
+    << "\nmodulus_high = " << ld.modulus_high << "\n\n";
+  o << "[run]\nlocal_damping = " << rc.local_damping << "\ntimestep_safety = " << rc.timestep_safety
+    << "\ndensity_scaling = " << rc.density_scaling << "\nthreads = " << rc.threads
+    << "\nrecord_cracks = " << (rc.record_cracks ? "true" : "false") << "\n";
+  return o.str();
+}
+
+}  // namespace rockcal::cli

@@ -1,0 +1,13 @@
+# The embedded 2D flat-joint DEM solver: genesis -> contact detection -> contact laws ->
+# integration -> lab-test drivers -> measured response.
+add_library(rockcal_solver
+  src/options.cpp
+  src/neighbor_list.cpp
+  src/world.cpp
+  src/genesis.cpp
+  src/elastic_constants.cpp
+  src/lab_test.cpp
+  src/output.cpp)
+target_include_directories(rockcal_solver PUBLIC include PRIVATE src)
+target_link_libraries(rockcal_solver PUBLIC OpenMP::OpenMP_CXX PRIVATE spdlog::spdlog)
+target_compile_options(rockcal_solver PRIVATE $<$<CONFIG:Release>:-O3 -march=x86-64-v2>)

@@ -1,0 +1,70 @@
+// Lab tests on a specimen: "run this test on this specimen, get this response". This is the only
+// face of the solver that calibrate/ sees.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rockcal/solver/options.hpp"
+#include "rockcal/solver/specimen.hpp"
+
+namespace rockcal::solver {
+
+enum class RunStatus {
+  kCompleted,       // peak found and post-peak stop criterion reached
+  kStrainLimit,     // stopped at max_strain (the peak may not be final)
+  kUnstable,        // NaN or energy blow-up: numbers are not to be used
+  kParticleEscape,  // a particle left the domain: numbers are not to be used
+  kNoPeak,          // no load was built up
+};
+const char* to_string(RunStatus status);
+inline bool usable(RunStatus s) {
+  return s == RunStatus::kCompleted || s == RunStatus::kStrainLimit;
+}
+
+enum class CrackMode : std::uint8_t { kTension = 1, kShear = 2 };
+
+struct CrackEvent {
+  double x, y;    // element centroid [m]
+  double angle;   // crack (element segment) orientation from +x, anticlockwise [rad, 0..pi)
+  double length;  // element length [m]
+  long step;
+  std::int32_t bond_index;
+  std::int16_t element;
+  CrackMode mode;
+};
+
+struct CurvePoint {
+  double axial_strain;    // compression positive in UCS, extension positive in tension
+  double axial_stress;    // [Pa], compression positive in UCS, tension positive in tension
+  double lateral_strain;  // extension positive
+  long step;
+};
+
+struct LabResult {
+  LabTestKind kind = LabTestKind::kUniaxialCompression;
+  RunStatus status = RunStatus::kNoPeak;
+  std::string message;       // reason and remedy when not usable
+  double peak_stress = 0.0;  // UCS or TS [Pa]
+  double peak_strain = 0.0;
+  double young_modulus = 0.0;  // 2D E from the pre-peak tangent [Pa] (UCS only)
+  double poisson_ratio = 0.0;  // 2D nu (UCS only)
+  std::vector<CurvePoint> curve;
+  long tensile_cracks = 0, shear_cracks = 0;
+  std::vector<CrackEvent> cracks;  // only when RunControl::record_cracks
+  long steps = 0;
+  double timestep = 0.0;
+  double wall_seconds = 0.0;
+  std::size_t particle_count = 0;
+  double contacts_per_particle = 0.0;
+  // Final configuration for output.
+  ParticleSet final_particles;
+  std::vector<double> final_rotation;
+  std::vector<std::uint8_t> bond_intact_fraction_x100;  // per bond, % of elements still bonded
+};
+
+LabResult run_lab_test(const Specimen& specimen, const FlatJointOptions& contacts,
+                       const LoadingOptions& loading, const RunControl& control);
+
+}  // namespace rockcal::solver

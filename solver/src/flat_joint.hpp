@@ -1,0 +1,168 @@
+// Flat-joint interface law, 2D (Potyondy 2012; formulation note section 4).
+//
+// Life of one element (design note, cf. SQLite's numbered invariants):
+//  1. Installed bonded (state kBonded), stress-free: gap g_s = 0, bend rotation theta_b = 0.
+//  2. Each step: g_s += dU_n, theta_b += dtheta, tau -= ks dU_s. The gap is linear along the
+//     interface, g(xi) = g_s - theta_b xi, xi in [-R, R] along t = z x n.
+//  3. Bonded: normal traction kn g(xi) everywhere (tension allowed). Break in tension when the
+//     centroid stress sigma_e >= t (state kTension), else in shear when |tau| >= c - sigma_e tan
+//     phi_b (state kShear). On break tau drops to zero (PFC fj_resmode 0) and the element is
+//     recomputed as unbonded in the same step.
+//  4. Unbonded: traction kn g(xi) only where g(xi) < 0 (exact partial closure), so a broken
+//     interface still resists rotation; shear capped at mu |F_n,e| (Coulomb).
+//  Invariant: an element never returns to kBonded.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+namespace rockcal::solver {
+
+enum ElementState : std::uint8_t {
+  kNeverBonded = 0,
+  kBrokenTension = 1,
+  kBrokenShear = 2,
+  kBonded = 3,
+};
+
+// Properties of one interface (per-area stiffnesses kn, ks in Pa/m; unit depth).
+struct InterfaceProperties {
+  double half_length;         // R = lambda min(R1, R2)
+  double kn, ks;              // kn = E*/(R1+R2), ks = kn/k*
+  double tensile;             // sigma_c [Pa]
+  double cohesion;            // c [Pa]
+  double tan_friction_angle;  // tan phi_b
+  double friction;            // mu
+  int element_count;          // N_r
+};
+
+struct InterfaceResultant {
+  double normal_force;  // F_n, tension positive
+  double shear_force;   // F_s along t
+  double moment;        // on piece 2 about the contact point
+  int tensile_breaks;
+  int shear_breaks;
+};
+
+// Normal force and moment (about the interface centre) of the traction kn g(xi) integrated over
+// the closed part [c, d] of element [a, b]; for a bonded element the whole element.
+inline void element_normal(double kn, double gap, double rotation, double a, double b, bool bonded,
+                           double& force, double& moment) {
+  double c = a, d = b;
+  if (!bonded) {
+    if (rotation == 0.0) {
+      if (gap >= 0.0) c = d;  // fully open
+    } else {
+      const double zero_gap_xi = gap / rotation;
+      if (rotation > 0.0) {
+        c = std::fmax(a, zero_gap_xi);
+      } else {
+        d = std::fmin(b, zero_gap_xi);
+      }
+    }
+    if (c >= d) {
+      force = 0.0;
+      moment = 0.0;
+      return;
+    }
+  }
+  // F = kn [g (d-c) - theta (d^2-c^2)/2],  M = kn [g (d^2-c^2)/2 - theta (d^3-c^3)/3]  (note 4.7)
+  const double l1 = d - c;
+  const double l2 = 0.5 * (d * d - c * c);
+  const double l3 = (d * d * d - c * c * c) / 3.0;
+  force = kn * (gap * l1 - rotation * l2);
+  moment = kn * (gap * l2 - rotation * l3);
+}
+
+// Callback-free break sink: the caller passes a functor receiving (element, mode).
+struct NoBreakLog {
+  void operator()(int, std::uint8_t) const {}
+};
+
+// Advances one interface by the relative increments of piece 2 w.r.t. piece 1 and returns the
+// resultants. tau[] and state[] hold element_count entries.
+template <class BreakLog = NoBreakLog>
+inline InterfaceResultant advance_interface(const InterfaceProperties& p, double& gap,
+                                            double& rotation, double* tau, std::uint8_t* state,
+                                            double dUn, double dUs, double dtheta,
+                                            BreakLog&& log = BreakLog{}) {
+  gap += dUn;
+  rotation += dtheta;
+  InterfaceResultant r{0.0, 0.0, 0.0, 0, 0};
+  const int n = p.element_count;
+  const double length = 2.0 * p.half_length / n;
+  for (int e = 0; e < n; ++e) {
+    const double a = -p.half_length + e * length;
+    const double b = a + length;
+    double t = tau[e] - p.ks * dUs;
+    bool bonded = state[e] == kBonded;
+    double fn, m;
+    element_normal(p.kn, gap, rotation, a, b, bonded, fn, m);
+    if (bonded) {
+      const double centroid = a + 0.5 * length;
+      const double sigma = p.kn * (gap - rotation * centroid);
+      std::uint8_t broke = 0;
+      if (sigma >= p.tensile) {
+        broke = kBrokenTension;
+      } else {
+        const double strength = std::fmax(0.0, p.cohesion - sigma * p.tan_friction_angle);
+        if (std::fabs(t) >= strength) broke = kBrokenShear;
+      }
+      if (broke) {
+        state[e] = broke;
+        bonded = false;
+        t = 0.0;
+        element_normal(p.kn, gap, rotation, a, b, false, fn, m);
+        if (broke == kBrokenTension) {
+          ++r.tensile_breaks;
+        } else {
+          ++r.shear_breaks;
+        }
+        log(e, broke);
+      }
+    }
+    if (!bonded) {
+      const double limit = -p.friction * fn / length;  // fn <= 0 when unbonded
+      if (std::fabs(t) > limit) t = std::copysign(limit, t);
+    }
+    tau[e] = t;
+    r.normal_force += fn;
+    r.shear_force += t * length;
+    r.moment += m;
+  }
+  return r;
+}
+
+// Elastic energy stored in the interface: integral of kn g^2/2 over the loaded part plus
+// tau^2 A_e/(2 ks) per element. Used by the finite-difference test of the forces.
+inline double interface_energy(const InterfaceProperties& p, double gap, double rotation,
+                               const double* tau, const std::uint8_t* state) {
+  const int n = p.element_count;
+  const double length = 2.0 * p.half_length / n;
+  double energy = 0.0;
+  for (int e = 0; e < n; ++e) {
+    double a = -p.half_length + e * length, b = a + length;
+    if (state[e] != kBonded) {
+      if (rotation == 0.0) {
+        if (gap >= 0.0) a = b;
+      } else if (rotation > 0.0) {
+        a = std::fmax(a, gap / rotation);
+      } else {
+        b = std::fmin(b, gap / rotation);
+      }
+    }
+    if (b > a) {
+      // integral of (g - theta xi)^2 = [-(g - theta xi)^3 / (3 theta)] or g^2 (b-a) if theta = 0
+      if (rotation == 0.0) {
+        energy += 0.5 * p.kn * gap * gap * (b - a);
+      } else {
+        const double ga = gap - rotation * a, gb = gap - rotation * b;
+        energy += 0.5 * p.kn * (ga * ga * ga - gb * gb * gb) / (3.0 * rotation);
+      }
+    }
+    if (p.ks > 0.0) energy += 0.5 * tau[e] * tau[e] * length / p.ks;
+  }
+  return energy;
+}
+
+}  // namespace rockcal::solver

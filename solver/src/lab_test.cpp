@@ -1,0 +1,267 @@
+// Lab-test drivers: unconfined compression between frictionless platens and direct tension by
+// grips (formulation note 7). Both share the loop: load at constant velocity, sample the curve,
+// stop post-peak at stop_fraction x peak or at the strain limit.
+#include "rockcal/solver/lab_test.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "elastic_constants.hpp"
+#include "world.hpp"
+
+namespace rockcal::solver {
+
+const char* to_string(RunStatus s) {
+  switch (s) {
+    case RunStatus::kCompleted:
+      return "completed";
+    case RunStatus::kStrainLimit:
+      return "strain_limit";
+    case RunStatus::kUnstable:
+      return "unstable";
+    case RunStatus::kParticleEscape:
+      return "particle_escape";
+    case RunStatus::kNoPeak:
+      return "no_peak";
+  }
+  return "unknown";
+}
+
+namespace {
+
+World make_world(const Specimen& sp, const FlatJointOptions& c, const RunControl& control) {
+  World w;
+  w.control = control;
+  const ParticleSet& ps = sp.particles;
+  double rmin = 1e300;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    w.particles.add(ps.x[i], ps.y[i], ps.radius[i], sp.options.density);
+    rmin = std::min(rmin, ps.radius[i]);
+  }
+  for (std::size_t k = 0; k < sp.bonds.size(); ++k) {
+    const auto i = sp.bonds.first_index[k], j = sp.bonds.second_index[k];
+    w.joints.add(i, j, ps.radius[i], ps.radius[j], c);
+  }
+  w.linear = {c.E_star, c.stiffness_ratio, c.friction};
+  w.skin = 0.4 * rmin;
+  const double span = std::max(sp.options.width, sp.options.height);
+  w.bound_xmin = -span;
+  w.bound_xmax = sp.options.width + span;
+  w.bound_ymin = -span;
+  w.bound_ymax = sp.options.height + span;
+  return w;
+}
+
+// Lateral extent: distance between the centroids of the particles within one mean diameter of
+// the left and right faces, in the middle half of the height (away from the platens).
+struct LateralGauge {
+  std::vector<std::int32_t> left, right;
+  double initial = 0.0;
+  void setup(const Particles& p) {
+    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300, dsum = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      xmin = std::min(xmin, p.x[i] - p.radius[i]);
+      xmax = std::max(xmax, p.x[i] + p.radius[i]);
+      ymin = std::min(ymin, p.y[i]);
+      ymax = std::max(ymax, p.y[i]);
+      dsum += 2.0 * p.radius[i];
+    }
+    const double d = dsum / double(p.size());
+    const double quarter = 0.25 * (ymax - ymin);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.y[i] < ymin + quarter || p.y[i] > ymax - quarter) continue;
+      if (p.x[i] - p.radius[i] < xmin + d) left.push_back(std::int32_t(i));
+      if (p.x[i] + p.radius[i] > xmax - d) right.push_back(std::int32_t(i));
+    }
+    initial = width(p);
+  }
+  double width(const Particles& p) const {
+    double l = 0.0, r = 0.0;
+    for (auto i : left) l += p.x[i];
+    for (auto i : right) r += p.x[i];
+    return r / double(right.size()) - l / double(left.size());
+  }
+  double strain(const Particles& p) const { return (width(p) - initial) / initial; }
+};
+
+struct Measurement {
+  double strain, stress, lateral;
+};
+
+class Progress {
+ public:
+  explicit Progress(bool on, const char* name) : on_(on), name_(name) {}
+  void update(const World& w, const Measurement& m, double peak, double max_strain,
+              double elapsed) {
+    if (!on_ || elapsed < next_) return;
+    next_ = elapsed + 1.0;
+    const double rate = double(w.step_count) / std::max(elapsed, 1e-9);
+    const double left = m.strain > 0 ? elapsed * (max_strain - m.strain) / m.strain : 0.0;
+    std::fprintf(stderr,
+                 "\r[%s] step %ld  strain %.4f%%  stress %.3f MPa  peak %.3f MPa  %.3g steps/s  "
+                 "time left <= %.0f s   ",
+                 name_, w.step_count, 100 * m.strain, m.stress / 1e6, peak / 1e6, rate, left);
+    std::fflush(stderr);
+    printed_ = true;
+  }
+  ~Progress() {
+    if (printed_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool on_;
+  const char* name_;
+  double next_ = 1.0;
+  bool printed_ = false;
+};
+
+}  // namespace
+
+LabResult run_lab_test(const Specimen& sp, const FlatJointOptions& c, const LoadingOptions& load,
+                       const RunControl& control) {
+  for (const std::string& e : {c.validate(), load.validate(), control.validate()})
+    if (!e.empty()) throw std::invalid_argument(e);
+  if (sp.particles.size() < 2) throw std::invalid_argument("specimen has no particles");
+  const auto start = std::chrono::steady_clock::now();
+  const bool compression = load.kind == LabTestKind::kUniaxialCompression;
+  World w = make_world(sp, c, control);
+  Particles& p = w.particles;
+  const double width = sp.options.width;
+  const double velocity =
+      load.strain_rate > 0.0 ? 0.5 * load.strain_rate * sp.options.height : load.platen_velocity;
+  w.speed_limit = std::max(100.0, 500.0 * velocity);
+
+  double ymin = 1e300, ymax = -1e300;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ymin = std::min(ymin, p.y[i] - p.radius[i]);
+    ymax = std::max(ymax, p.y[i] + p.radius[i]);
+  }
+  const double length0 = ymax - ymin;
+  const double wall_E = c.wall_E_star > 0 ? c.wall_E_star : c.E_star;
+  std::vector<std::int32_t> top_grip, bottom_grip;
+  if (compression) {
+    // Frictionless platens touching the specimen's extreme particles, approaching at V each.
+    w.walls = {make_wall(1, ymin, 1.0, velocity, wall_E),
+               make_wall(1, ymax, -1.0, -velocity, wall_E)};
+  } else {
+    const double grip = load.grip_fraction * sp.options.height;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.y[i] > ymax - grip) {
+        top_grip.push_back(std::int32_t(i));
+        p.fixed[i] = 1;
+        p.vy[i] = velocity;
+      } else if (p.y[i] < ymin + grip) {
+        bottom_grip.push_back(std::int32_t(i));
+        p.fixed[i] = 1;
+        p.vy[i] = -velocity;
+      }
+    }
+  }
+  LateralGauge gauge;
+  gauge.setup(p);
+  w.rebuild();
+
+  LabResult res;
+  res.kind = load.kind;
+  res.particle_count = p.size();
+  res.contacts_per_particle = w.mean_contacts_per_particle();
+  const double strength_scale = std::min(c.tensile_strength, c.cohesion);
+  // The post-peak stop is armed once the stress has passed a tenth of the weaker bond strength,
+  // so the start-up stress wave cannot end the test.
+  const double arm_level = std::max(1e-9 * c.E_star, 0.1 * strength_scale);
+
+  auto measure = [&]() -> Measurement {
+    Measurement m{};
+    if (compression) {
+      const double h = w.walls[1].position - w.walls[0].position;
+      m.strain = (length0 - h) / length0;
+      m.stress = 0.5 * (w.walls[0].force + w.walls[1].force) / width;
+    } else {
+      double top = 0.0, bottom = 0.0;
+      for (auto i : top_grip) top += p.fy[i];
+      for (auto i : bottom_grip) bottom += p.fy[i];
+      m.strain = 2.0 * velocity * w.time / length0;
+      m.stress = 0.5 * (bottom - top) / width;
+    }
+    m.lateral = gauge.strain(p);
+    return m;
+  };
+
+  Progress progress(control.progress, compression ? "ucs" : "tension");
+  double next_sample = 0.0;
+  bool armed = false;
+  double recent[4] = {0, 0, 0, 0};
+  int recent_count = 0;
+  res.status = RunStatus::kStrainLimit;
+  const long chunk = 16;
+  while (true) {
+    if (!w.run(chunk)) {
+      res.status = w.failure_status;
+      res.message = w.failure_message;
+      break;
+    }
+    Measurement m = measure();
+    // Peak and stop use the stress averaged over the last 4 chunks (64 steps), which filters the
+    // elastic waves of dynamic loading without delaying the quasi-static response.
+    recent[recent_count++ % 4] = m.stress;
+    m.stress = (recent[0] + recent[1] + recent[2] + recent[3]) / double(std::min(recent_count, 4));
+    if (m.stress > res.peak_stress) {
+      res.peak_stress = m.stress;
+      res.peak_strain = m.strain;
+    }
+    if (m.strain >= next_sample) {
+      res.curve.push_back({m.strain, m.stress, m.lateral, w.step_count});
+      next_sample = m.strain + load.sample_strain;
+    }
+    if (res.peak_stress > arm_level) armed = true;
+    if (armed && m.stress < load.stop_fraction * res.peak_stress) {
+      res.curve.push_back({m.strain, m.stress, m.lateral, w.step_count});
+      res.status = RunStatus::kCompleted;
+      break;
+    }
+    if (m.strain >= load.max_strain) break;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    progress.update(w, m, res.peak_stress, load.max_strain, elapsed);
+  }
+  if (usable(res.status) && res.peak_stress <= arm_level) {
+    res.status = RunStatus::kNoPeak;
+    res.message = "no load built up before the strain limit; check stiffness and strengths";
+  }
+  if (usable(res.status) && compression) {
+    const ElasticConstants ec =
+        tangent_elastic_constants(res.curve, load.modulus_low, load.modulus_high);
+    res.young_modulus = ec.young_modulus;
+    res.poisson_ratio = ec.poisson_ratio;
+  }
+  if (!usable(res.status)) {
+    // An unstable run produces no numbers.
+    res.peak_stress = res.peak_strain = res.young_modulus = res.poisson_ratio = 0.0;
+  }
+  res.tensile_cracks = w.tensile_breaks;
+  res.shear_cracks = w.shear_breaks;
+  res.cracks = std::move(w.cracks);
+  res.steps = w.step_count;
+  res.timestep = w.timestep;
+  res.final_particles.x = p.x;
+  res.final_particles.y = p.y;
+  res.final_particles.radius = p.radius;
+  res.final_rotation = p.rotation;
+  const int ne = w.joints.element_count;
+  res.bond_intact_fraction_x100.resize(w.joints.size());
+  for (std::size_t k = 0; k < w.joints.size(); ++k) {
+    int bonded = 0;
+    for (int e = 0; e < ne; ++e) bonded += w.joints.state[k * ne + e] == kBonded;
+    res.bond_intact_fraction_x100[k] = std::uint8_t(100 * bonded / ne);
+  }
+  res.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
+
+}  // namespace rockcal::solver

@@ -1,0 +1,99 @@
+#include "rockcal/solver/output.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+namespace rockcal::solver {
+namespace {
+std::ofstream open(const std::string& path) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("cannot write " + path);
+  f.precision(10);
+  return f;
+}
+}  // namespace
+
+void write_curve_csv(const LabResult& r, const std::string& path) {
+  auto f = open(path);
+  f << "step,axial_strain,axial_stress_MPa,lateral_strain\n";
+  for (const CurvePoint& p : r.curve)
+    f << p.step << ',' << p.axial_strain << ',' << p.axial_stress / 1e6 << ',' << p.lateral_strain
+      << '\n';
+}
+
+void write_curve_svg(const LabResult& r, const std::string& path) {
+  auto f = open(path);
+  const double W = 640, H = 420, L = 70, B = 50, T = 20, R = 20;
+  double smax = 1e-12, emax = 1e-12;
+  for (const CurvePoint& p : r.curve) {
+    smax = std::max(smax, p.axial_stress / 1e6);
+    emax = std::max(emax, p.axial_strain * 100);
+  }
+  auto px = [&](double e) { return L + (W - L - R) * e / emax; };
+  auto py = [&](double s) { return H - B - (H - B - T) * std::max(0.0, s) / smax; };
+  f << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
+    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' "
+       "fill='white'/>\n";
+  f << "<line x1='" << L << "' y1='" << H - B << "' x2='" << W - R << "' y2='" << H - B
+    << "' stroke='black'/><line x1='" << L << "' y1='" << T << "' x2='" << L << "' y2='" << H - B
+    << "' stroke='black'/>\n";
+  for (int i = 0; i <= 5; ++i) {
+    f << "<text x='" << px(emax * i / 5) - 10 << "' y='" << H - B + 16 << "'>"
+      << std::round(emax * i / 5 * 1000) / 1000 << "</text>";
+    f << "<text x='" << 10 << "' y='" << py(smax * i / 5) + 4 << "'>"
+      << std::round(smax * i / 5 * 10) / 10 << "</text>\n";
+  }
+  f << "<text x='" << W / 2 - 60 << "' y='" << H - 10 << "'>axial strain [%]</text>";
+  f << "<text x='12' y='14'>" << (r.kind == LabTestKind::kUniaxialCompression ? "UCS" : "tension")
+    << " stress [MPa], peak " << std::round(r.peak_stress / 1e4) / 100 << "</text>\n";
+  f << "<polyline fill='none' stroke='#c0392b' stroke-width='1.5' points='";
+  for (const CurvePoint& p : r.curve)
+    f << px(p.axial_strain * 100) << ',' << py(p.axial_stress / 1e6) << ' ';
+  f << "'/>\n</svg>\n";
+}
+
+void write_specimen_vtk(const Specimen& sp, const LabResult& r, const std::string& path) {
+  auto f = open(path);
+  const ParticleSet& p = r.final_particles.size() ? r.final_particles : sp.particles;
+  const std::size_t n = p.size(), nb = sp.bonds.size();
+  f << "# vtk DataFile Version 3.0\nrockcal specimen\nASCII\nDATASET POLYDATA\nPOINTS " << n
+    << " double\n";
+  for (std::size_t i = 0; i < n; ++i) f << p.x[i] << ' ' << p.y[i] << " 0\n";
+  f << "VERTICES " << n << ' ' << 2 * n << '\n';
+  for (std::size_t i = 0; i < n; ++i) f << "1 " << i << '\n';
+  f << "LINES " << nb << ' ' << 3 * nb << '\n';
+  for (std::size_t k = 0; k < nb; ++k)
+    f << "2 " << sp.bonds.first_index[k] << ' ' << sp.bonds.second_index[k] << '\n';
+  f << "POINT_DATA " << n << "\nSCALARS radius double 1\nLOOKUP_TABLE default\n";
+  for (std::size_t i = 0; i < n; ++i) f << p.radius[i] << '\n';
+  if (r.final_rotation.size() == n) {
+    f << "SCALARS rotation double 1\nLOOKUP_TABLE default\n";
+    for (double a : r.final_rotation) f << a << '\n';
+  }
+  f << "CELL_DATA " << n + nb << "\nSCALARS bond_intact_percent int 1\nLOOKUP_TABLE default\n";
+  for (std::size_t i = 0; i < n; ++i) f << "-1\n";
+  for (std::size_t k = 0; k < nb; ++k)
+    f << (k < r.bond_intact_fraction_x100.size() ? int(r.bond_intact_fraction_x100[k]) : 100)
+      << '\n';
+}
+
+void write_cracks_vtk(const LabResult& r, const std::string& path) {
+  auto f = open(path);
+  const std::size_t n = r.cracks.size();
+  f << "# vtk DataFile Version 3.0\nrockcal cracks\nASCII\nDATASET POLYDATA\nPOINTS " << 2 * n
+    << " double\n";
+  for (const CrackEvent& c : r.cracks) {
+    const double hx = 0.5 * c.length * std::cos(c.angle), hy = 0.5 * c.length * std::sin(c.angle);
+    f << c.x - hx << ' ' << c.y - hy << " 0\n" << c.x + hx << ' ' << c.y + hy << " 0\n";
+  }
+  f << "LINES " << n << ' ' << 3 * n << '\n';
+  for (std::size_t k = 0; k < n; ++k) f << "2 " << 2 * k << ' ' << 2 * k + 1 << '\n';
+  f << "CELL_DATA " << n << "\nSCALARS mode int 1\nLOOKUP_TABLE default\n";
+  for (const CrackEvent& c : r.cracks) f << int(c.mode) << '\n';
+  f << "SCALARS step int 1\nLOOKUP_TABLE default\n";
+  for (const CrackEvent& c : r.cracks) f << c.step << '\n';
+}
+
+}  // namespace rockcal::solver

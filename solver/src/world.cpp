@@ -1,0 +1,529 @@
+#include "world.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "neighbor_list.hpp"
+
+namespace rockcal::solver {
+
+void Particles::resize(std::size_t n) {
+  for (auto* v : {&x, &y, &vx, &vy, &spin, &rotation, &fx, &fy, &moment, &radius, &mass, &inertia,
+                  &inv_mass, &inv_inertia, &x_at_build, &y_at_build})
+    v->resize(n, 0.0);
+  fixed.resize(n, 0);
+}
+
+void Particles::set_radius(std::size_t i, double r, double density) {
+  radius[i] = r;
+  mass[i] = density * std::numbers::pi * r * r;  // unit depth
+  inertia[i] = 0.5 * mass[i] * r * r;
+  inv_mass[i] = 1.0 / mass[i];
+  inv_inertia[i] = 1.0 / inertia[i];
+}
+
+void Particles::add(double px, double py, double r, double density) {
+  const std::size_t i = size();
+  resize(i + 1);
+  x[i] = px;
+  y[i] = py;
+  set_radius(i, r, density);
+}
+
+void FlatJointSet::add(std::int32_t i, std::int32_t j, double r_i, double r_j,
+                       const FlatJointOptions& o, double initial_gap, bool bonded) {
+  if (i > j) std::swap(i, j), std::swap(r_i, r_j);
+  element_count = o.element_count;
+  tan_friction_angle = std::tan(o.friction_angle);
+  friction = o.friction;
+  first.push_back(i);
+  second.push_back(j);
+  half_length.push_back(o.radius_multiplier * std::min(r_i, r_j));
+  const double k_normal = o.E_star / (r_i + r_j);  // deformability: kn = E*/L, L = R1 + R2
+  kn.push_back(k_normal);
+  ks.push_back(k_normal / o.stiffness_ratio);
+  tensile.push_back(o.tensile_strength);
+  cohesion.push_back(o.cohesion);
+  gap.push_back(initial_gap);
+  rotation.push_back(0.0);
+  for (int e = 0; e < element_count; ++e) {
+    tau.push_back(0.0);
+    state.push_back(bonded ? kBonded : kNeverBonded);
+  }
+  removed.push_back(0);
+}
+
+namespace {
+
+// Moments about the particle centres of a force (fx, fy) acting on piece 2 at (cx, cy), and of
+// its reaction on piece 1: r x F.
+inline double lever(double cx, double cy, double px, double py, double fx, double fy) {
+  return (cx - px) * fy - (cy - py) * fx;
+}
+
+}  // namespace
+
+template <bool kLog>
+void World::flat_joint_forces() {
+  const std::size_t n = joints.size();
+  const int ne = joints.element_count;
+  const double dt = timestep;
+  const Particles& p = particles;
+  long nt = 0, ns = 0;
+  const int threads = control.threads;
+  std::vector<std::vector<CrackEvent>> thread_cracks(kLog ? threads : 0);
+#pragma omp parallel num_threads(threads) if (threads > 1) reduction(+ : nt, ns)
+  {
+    std::vector<CrackEvent>* local = nullptr;
+    if constexpr (kLog) local = &thread_cracks[omp_get_thread_num()];
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < n; ++k) {
+      if (joints.removed[k]) {
+        slot_fx_[k] = slot_fy_[k] = slot_m1_[k] = slot_m2_[k] = 0.0;
+        continue;
+      }
+      const std::int32_t i = joints.first[k], j = joints.second[k];
+      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+      const double dist = std::sqrt(dx * dx + dy * dy);
+      const double nx = dx / dist, ny = dy / dist;  // n from piece 1 to piece 2
+      const double tx = -ny, ty = nx;               // t = z x n
+      const double gc = dist - p.radius[i] - p.radius[j];
+      const double arm = p.radius[i] + 0.5 * gc;
+      const double cx = p.x[i] + arm * nx, cy = p.y[i] + arm * ny;
+      // Contact-point velocities v + omega z x (x_c - x_b) (note 1.2).
+      const double v1x = p.vx[i] - p.spin[i] * (cy - p.y[i]);
+      const double v1y = p.vy[i] + p.spin[i] * (cx - p.x[i]);
+      const double v2x = p.vx[j] - p.spin[j] * (cy - p.y[j]);
+      const double v2y = p.vy[j] + p.spin[j] * (cx - p.x[j]);
+      const double dux = (v2x - v1x) * dt, duy = (v2y - v1y) * dt;
+      const double dUn = dux * nx + duy * ny, dUs = dux * tx + duy * ty;
+      const double dtheta = (p.spin[j] - p.spin[i]) * dt;
+      const InterfaceProperties props = joints.properties(k);
+      InterfaceResultant r;
+      if constexpr (kLog) {
+        r = advance_interface(
+            props, joints.gap[k], joints.rotation[k], &joints.tau[k * ne], &joints.state[k * ne],
+            dUn, dUs, dtheta, [&](int e, std::uint8_t mode) {
+              const double le = 2.0 * props.half_length / ne;
+              const double xi = -props.half_length + (e + 0.5) * le;
+              double angle = std::atan2(ty, tx);
+              if (angle < 0) angle += std::numbers::pi;
+              if (angle >= std::numbers::pi) angle -= std::numbers::pi;
+              local->push_back({cx + xi * tx, cy + xi * ty, angle, le, step_count,
+                                static_cast<std::int32_t>(k), static_cast<std::int16_t>(e),
+                                static_cast<CrackMode>(mode)});
+            });
+      } else {
+        r = advance_interface(props, joints.gap[k], joints.rotation[k], &joints.tau[k * ne],
+                              &joints.state[k * ne], dUn, dUs, dtheta);
+      }
+      nt += r.tensile_breaks;
+      ns += r.shear_breaks;
+      bond_normal_force[k] = r.normal_force;
+      bond_moment[k] = r.moment;
+      // Force on piece 2: -F_n n + F_s t (F_n tension positive).
+      const double fx = -r.normal_force * nx + r.shear_force * tx;
+      const double fy = -r.normal_force * ny + r.shear_force * ty;
+      slot_fx_[k] = fx;
+      slot_fy_[k] = fy;
+      slot_m2_[k] = r.moment + lever(cx, cy, p.x[j], p.y[j], fx, fy);
+      slot_m1_[k] = -r.moment + lever(cx, cy, p.x[i], p.y[i], -fx, -fy);
+      // A fully broken interface whose faces separated by more than its length is deleted; the
+      // pair then falls back to the linear model at the next rebuild (Potyondy 2012).
+      if (r.tensile_breaks + r.shear_breaks > 0 || joints.gap[k] > 2.0 * props.half_length) {
+        bool any_bonded = false;
+        for (int e = 0; e < ne; ++e) any_bonded |= joints.state[k * ne + e] == kBonded;
+        if (!any_bonded && joints.gap[k] - std::fabs(joints.rotation[k]) * props.half_length >
+                               2.0 * props.half_length)
+          joints.removed[k] = 1;
+      }
+    }
+  }
+  tensile_breaks += nt;
+  shear_breaks += ns;
+  if constexpr (kLog) {
+    std::size_t before = cracks.size();
+    for (auto& v : thread_cracks) cracks.insert(cracks.end(), v.begin(), v.end());
+    std::sort(cracks.begin() + before, cracks.end(), [](const CrackEvent& a, const CrackEvent& b) {
+      return a.bond_index != b.bond_index ? a.bond_index < b.bond_index : a.element < b.element;
+    });
+  }
+}
+
+void World::linear_forces() {
+  const std::size_t offset = joints.size();
+  const std::size_t n = contacts.size();
+  const double dt = timestep;
+  const Particles& p = particles;
+  const double E_star = linear.E_star, inv_ratio = 1.0 / linear.stiffness_ratio;
+  const double mu = linear.friction;
+  const int threads = control.threads;
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t s = offset + k;
+    const std::int32_t i = contacts.first[k], j = contacts.second[k];
+    const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    const double ri = p.radius[i], rj = p.radius[j];
+    const double dist2 = dx * dx + dy * dy;
+    const double reach = ri + rj;
+    if (dist2 >= reach * reach) {
+      contacts.shear_force[k] = 0.0;  // separated: history ends
+      slot_fx_[s] = slot_fy_[s] = slot_m1_[s] = slot_m2_[s] = 0.0;
+      continue;
+    }
+    const double dist = std::sqrt(dist2);
+    const double nx = dx / dist, ny = dy / dist, tx = -ny, ty = nx;
+    const double overlap = reach - dist;
+    const double arm = ri - 0.5 * overlap;
+    const double cx = p.x[i] + arm * nx, cy = p.y[i] + arm * ny;
+    // Deformability method: Kn = A E*/L, A = 2 min(R1,R2), L = R1 + R2; Ks = Kn/k*.
+    const double Kn = 2.0 * std::min(ri, rj) * E_star / reach;
+    const double Ks = Kn * inv_ratio;
+    const double v1x = p.vx[i] - p.spin[i] * (cy - p.y[i]);
+    const double v1y = p.vy[i] + p.spin[i] * (cx - p.x[i]);
+    const double v2x = p.vx[j] - p.spin[j] * (cy - p.y[j]);
+    const double v2y = p.vy[j] + p.spin[j] * (cx - p.x[j]);
+    const double dUs = ((v2x - v1x) * tx + (v2y - v1y) * ty) * dt;
+    const double fn = Kn * overlap;  // compression
+    double fs = contacts.shear_force[k] - Ks * dUs;
+    const double limit = mu * fn;
+    if (std::fabs(fs) > limit) fs = std::copysign(limit, fs);
+    contacts.shear_force[k] = fs;
+    const double fx = fn * nx + fs * tx, fy = fn * ny + fs * ty;  // on piece 2
+    slot_fx_[s] = fx;
+    slot_fy_[s] = fy;
+    slot_m2_[s] = lever(cx, cy, p.x[j], p.y[j], fx, fy);
+    slot_m1_[s] = lever(cx, cy, p.x[i], p.y[i], -fx, -fy);
+  }
+}
+
+void World::compute_contact_forces() {
+  if (!built_) rebuild();
+  if (control.record_cracks) {
+    flat_joint_forces<true>();
+  } else {
+    flat_joint_forces<false>();
+  }
+  linear_forces();
+}
+
+void World::gather() {
+  const std::size_t n = particles.size();
+  Particles& p = particles;
+  const int threads = control.threads;
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    double fx = 0.0, fy = 0.0, m = 0.0;
+    for (std::int32_t e = incident_offset_[i]; e < incident_offset_[i + 1]; ++e) {
+      const std::int32_t code = incident_[e];
+      const std::int32_t s = code >> 1;
+      if (code & 1) {
+        fx += slot_fx_[s];
+        fy += slot_fy_[s];
+        m += slot_m2_[s];
+      } else {
+        fx -= slot_fx_[s];
+        fy -= slot_fy_[s];
+        m += slot_m1_[s];
+      }
+    }
+    p.fx[i] = fx;
+    p.fy[i] = fy;
+    p.moment[i] = m;
+  }
+}
+
+void World::wall_forces() {
+  Particles& p = particles;
+  for (Wall& w : walls) {
+    double total = 0.0;
+    const double* coord = w.axis == 0 ? p.x.data() : p.y.data();
+    double* force = w.axis == 0 ? p.fx.data() : p.fy.data();
+    for (std::int32_t i : w.near) {
+      const double overlap = p.radius[i] - w.normal_sign * (coord[i] - w.position);
+      if (overlap <= 0.0) continue;
+      const double f = 2.0 * w.E_star * overlap;  // Kn = A E*/L with A = 2R, L = R
+      force[i] += w.normal_sign * f;
+      total += f;
+    }
+    w.force = total;
+  }
+}
+
+void World::integrate() {
+  Particles& p = particles;
+  const std::size_t n = p.size();
+  const double dt = timestep, alpha = control.local_damping;
+  const int threads = control.threads;
+  double max_sq = 0.0;
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static) \
+    reduction(max                                                               \
+              : max_sq)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!p.fixed[i]) {
+      // Local damping (Cundall 1987): F_d = -alpha |F| sign(v), per degree of freedom.
+      const double fx = p.fx[i], fy = p.fy[i], m = p.moment[i];
+      const double dfx = fx - alpha * std::fabs(fx) * ((p.vx[i] > 0) - (p.vx[i] < 0));
+      const double dfy = fy - alpha * std::fabs(fy) * ((p.vy[i] > 0) - (p.vy[i] < 0));
+      const double dm = m - alpha * std::fabs(m) * ((p.spin[i] > 0) - (p.spin[i] < 0));
+      p.vx[i] += dfx * p.inv_mass[i] * dt;
+      p.vy[i] += dfy * p.inv_mass[i] * dt;
+      p.spin[i] += dm * p.inv_inertia[i] * dt;
+    }
+    p.x[i] += p.vx[i] * dt;
+    p.y[i] += p.vy[i] * dt;
+    p.rotation[i] += p.spin[i] * dt;
+    const double ddx = p.x[i] - p.x_at_build[i], ddy = p.y[i] - p.y_at_build[i];
+    max_sq = std::max(max_sq, ddx * ddx + ddy * ddy);
+  }
+  max_disp_sq_ = max_sq;
+  time += dt;
+  for (Wall& w : walls) {
+    w.position += w.velocity * dt;
+    w.moved_since_build += std::fabs(w.velocity * dt);
+  }
+}
+
+bool World::needs_rebuild() const {
+  if (!built_) return true;
+  // A pair missing from the list was at least `skin` apart at the build; two particles each
+  // moving d close that by 2d, a wall moving m and a particle moving d by m + d. Rebuild before
+  // either can reach the skin.
+  double wall_move = 0.0;
+  for (const Wall& w : walls) wall_move = std::max(wall_move, w.moved_since_build);
+  return std::sqrt(max_disp_sq_) + wall_move > 0.5 * skin;
+}
+
+void World::rebuild() {
+  Particles& p = particles;
+  const std::size_t n = p.size();
+  max_radius_ = 0.0;
+  double min_radius = 1e300;
+  for (std::size_t i = 0; i < n; ++i) {
+    max_radius_ = std::max(max_radius_, p.radius[i]);
+    min_radius = std::min(min_radius, p.radius[i]);
+  }
+  if (skin <= 0.0) skin = 0.4 * min_radius;
+  // Pairs already carried by a flat joint are not linear contacts.
+  std::vector<std::uint64_t> bonded_pairs;
+  bonded_pairs.reserve(joints.size());
+  for (std::size_t k = 0; k < joints.size(); ++k)
+    if (!joints.removed[k])
+      bonded_pairs.push_back((std::uint64_t(joints.first[k]) << 32) |
+                             std::uint32_t(joints.second[k]));
+  std::sort(bonded_pairs.begin(), bonded_pairs.end());
+  std::vector<std::int32_t> first, second;
+  find_neighbor_pairs(p.x, p.y, p.radius, skin, max_radius_, first, second);
+  // Keep the pairs that are not bonded, carrying shear history over by pair key (both lists are
+  // sorted by (first, second)).
+  LinearContacts next;
+  next.first.reserve(first.size());
+  std::size_t old = 0;
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    const std::uint64_t key = (std::uint64_t(first[k]) << 32) | std::uint32_t(second[k]);
+    if (std::binary_search(bonded_pairs.begin(), bonded_pairs.end(), key)) continue;
+    double history = 0.0;
+    while (old < contacts.size()) {
+      const std::uint64_t ok =
+          (std::uint64_t(contacts.first[old]) << 32) | std::uint32_t(contacts.second[old]);
+      if (ok < key) {
+        ++old;
+        continue;
+      }
+      if (ok == key) history = contacts.shear_force[old];
+      break;
+    }
+    next.first.push_back(first[k]);
+    next.second.push_back(second[k]);
+    next.shear_force.push_back(history);
+  }
+  contacts = std::move(next);
+
+  // CSR of incident slots per particle, in slot order (the fixed summation order).
+  const std::size_t slots = joints.size() + contacts.size();
+  slot_fx_.assign(slots, 0.0);
+  slot_fy_.assign(slots, 0.0);
+  slot_m1_.assign(slots, 0.0);
+  slot_m2_.assign(slots, 0.0);
+  bond_normal_force.resize(joints.size(), 0.0);
+  bond_moment.resize(joints.size(), 0.0);
+  incident_offset_.assign(n + 1, 0);
+  auto pair_of = [&](std::size_t s, std::int32_t& a, std::int32_t& b) {
+    if (s < joints.size()) {
+      a = joints.first[s];
+      b = joints.second[s];
+    } else {
+      a = contacts.first[s - joints.size()];
+      b = contacts.second[s - joints.size()];
+    }
+  };
+  for (std::size_t s = 0; s < slots; ++s) {
+    std::int32_t a, b;
+    pair_of(s, a, b);
+    ++incident_offset_[a + 1];
+    ++incident_offset_[b + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) incident_offset_[i + 1] += incident_offset_[i];
+  incident_.assign(incident_offset_[n], 0);
+  std::vector<std::int32_t> fill(incident_offset_.begin(), incident_offset_.end() - 1);
+  for (std::size_t s = 0; s < slots; ++s) {
+    std::int32_t a, b;
+    pair_of(s, a, b);
+    incident_[fill[a]++] = std::int32_t(s) << 1;
+    incident_[fill[b]++] = (std::int32_t(s) << 1) | 1;
+  }
+
+  for (Wall& w : walls) {
+    w.near.clear();
+    const std::vector<double>& coord = w.axis == 0 ? p.x : p.y;
+    for (std::size_t i = 0; i < n; ++i)
+      if (w.normal_sign * (coord[i] - w.position) < p.radius[i] + skin)
+        w.near.push_back(std::int32_t(i));
+    w.moved_since_build = 0.0;
+  }
+  p.x_at_build = p.x;
+  p.y_at_build = p.y;
+  max_disp_sq_ = 0.0;
+  built_ = true;
+  timestep = compute_stable_timestep();
+}
+
+double World::compute_stable_timestep() {
+  // Stiffness constraint (note 9.3): per body k_tran = sum (Kn + Ks), k_rot = sum (K_theta +
+  // Ks r^2); dt = safety * min_b min(sqrt(m/k_tran), sqrt(I/k_rot)). Every pair in the neighbour
+  // list counts as if touching, so the step stays stable until the next rebuild.
+  Particles& p = particles;
+  const std::size_t n = p.size();
+  std::vector<double> k_tran(n, 0.0), k_rot(n, 0.0);
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    if (joints.removed[k]) continue;
+    const std::int32_t i = joints.first[k], j = joints.second[k];
+    const double area = 2.0 * joints.half_length[k];
+    const double Kn = joints.kn[k] * area, Ks = joints.ks[k] * area;
+    const double Kt = joints.kn[k] * 2.0 * std::pow(joints.half_length[k], 3) / 3.0;
+    k_tran[i] += Kn + Ks;
+    k_tran[j] += Kn + Ks;
+    k_rot[i] += Kt + Ks * p.radius[i] * p.radius[i];
+    k_rot[j] += Kt + Ks * p.radius[j] * p.radius[j];
+  }
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    const std::int32_t i = contacts.first[k], j = contacts.second[k];
+    const double Kn =
+        2.0 * std::min(p.radius[i], p.radius[j]) * linear.E_star / (p.radius[i] + p.radius[j]);
+    const double Ks = Kn / linear.stiffness_ratio;
+    k_tran[i] += Kn + Ks;
+    k_tran[j] += Kn + Ks;
+    k_rot[i] += Ks * p.radius[i] * p.radius[i];
+    k_rot[j] += Ks * p.radius[j] * p.radius[j];
+  }
+  for (const Wall& w : walls)
+    for (std::int32_t i : w.near) k_tran[i] += 2.0 * w.E_star;
+  double dt = 1e300;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (k_tran[i] > 0.0) dt = std::min(dt, std::sqrt(p.mass[i] / k_tran[i]));
+    if (k_rot[i] > 0.0) dt = std::min(dt, std::sqrt(p.inertia[i] / k_rot[i]));
+  }
+  if (dt == 1e300) dt = 1e-6;  // nothing touches anything
+  dt *= control.timestep_safety;
+  if (fixed_timestep > 0.0) dt = fixed_timestep;
+  const double scale = control.density_scaling;
+  if (scale > 1.0 && fixed_timestep <= 0.0) {
+    // Raise the inertial mass of each body whose own limit is below the scaled step.
+    dt *= scale;
+    const double f2 = (dt / control.timestep_safety) * (dt / control.timestep_safety);
+    for (std::size_t i = 0; i < n; ++i) {
+      p.inv_mass[i] = 1.0 / std::max(p.mass[i], k_tran[i] * f2);
+      p.inv_inertia[i] = 1.0 / std::max(p.inertia[i], k_rot[i] * f2);
+    }
+  }
+  return dt;
+}
+
+void World::step() {
+  if (needs_rebuild()) rebuild();
+  compute_contact_forces();
+  gather();
+  wall_forces();
+  integrate();
+  ++step_count;
+}
+
+bool World::healthy() {
+  const Particles& p = particles;
+  const double limit2 = speed_limit * speed_limit;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
+    if (!std::isfinite(v2) || !std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) ||
+        !std::isfinite(p.spin[i])) {
+      failure_status = RunStatus::kUnstable;
+      failure_message = "numerical instability: non-finite state of particle " + std::to_string(i) +
+                        " at step " + std::to_string(step_count) +
+                        "; lower RunControl::timestep_safety or density_scaling";
+      return false;
+    }
+    if (v2 > limit2) {
+      failure_status = RunStatus::kUnstable;
+      failure_message = "numerical instability: particle " + std::to_string(i) + " speed " +
+                        std::to_string(std::sqrt(v2)) + " m/s exceeds " +
+                        std::to_string(speed_limit) + " m/s at step " + std::to_string(step_count) +
+                        " (energy blow-up); lower the timestep safety factor or the loading rate";
+      return false;
+    }
+    if (p.x[i] < bound_xmin || p.x[i] > bound_xmax || p.y[i] < bound_ymin || p.y[i] > bound_ymax) {
+      failure_status = RunStatus::kParticleEscape;
+      failure_message = "particle " + std::to_string(i) + " escaped the domain at step " +
+                        std::to_string(step_count) + "; check the loading and stiffness inputs";
+      return false;
+    }
+  }
+  return true;
+}
+
+bool World::run(long n) {
+  for (long s = 0; s < n; ++s) {
+    step();
+    if ((step_count & 63) == 0 && !healthy()) return false;
+  }
+  return true;
+}
+
+double World::mechanical_ratio() const {
+  const Particles& p = particles;
+  double unbalanced = 0.0, applied = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) unbalanced += std::hypot(p.fx[i], p.fy[i]);
+  for (std::size_t s = 0; s < slot_fx_.size(); ++s) applied += std::hypot(slot_fx_[s], slot_fy_[s]);
+  for (const Wall& w : walls) applied += w.force;
+  return applied > 0.0 ? unbalanced / applied : 0.0;
+}
+
+double World::mean_contacts_per_particle() const {
+  const Particles& p = particles;
+  long touching = 0;
+  for (std::size_t k = 0; k < joints.size(); ++k) touching += !joints.removed[k];
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    const std::int32_t i = contacts.first[k], j = contacts.second[k];
+    const double r = p.radius[i] + p.radius[j];
+    const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    touching += dx * dx + dy * dy < r * r;
+  }
+  return p.size() ? 2.0 * double(touching) / double(p.size()) : 0.0;
+}
+
+std::uint64_t state_hash(const World& w) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const void* data, std::size_t bytes) {
+    const auto* c = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ c[i]) * 1099511628211ull;
+  };
+  const Particles& p = w.particles;
+  for (auto* v : {&p.x, &p.y, &p.vx, &p.vy, &p.spin}) mix(v->data(), v->size() * sizeof(double));
+  mix(w.joints.state.data(), w.joints.state.size());
+  mix(w.joints.tau.data(), w.joints.tau.size() * sizeof(double));
+  return h;
+}
+
+}  // namespace rockcal::solver

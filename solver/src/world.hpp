@@ -1,0 +1,148 @@
+// The simulated world: particles, flat joints, linear contacts, walls, and one explicit step.
+//
+// Flow of a step: (rebuild the neighbour list when a particle moved more than half the skin) ->
+// contact laws, each contact writing only its own force slot (parallel) -> per-particle gather of
+// slots in a fixed CSR order (parallel) -> walls (serial) -> central-difference integration with
+// local damping (parallel). Slots + fixed-order gather make results independent of the thread
+// count. Bond breaks are collected per thread and sorted by (bond, element) before logging.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "flat_joint.hpp"
+#include "rockcal/solver/lab_test.hpp"
+#include "rockcal/solver/options.hpp"
+
+namespace rockcal::solver {
+
+// Hot particle state in flat arrays, indexed by particle_index.
+struct Particles {
+  std::vector<double> x, y, vx, vy, spin, rotation;  // spin = omega [rad/s]
+  std::vector<double> fx, fy, moment;                // unbalanced loads of the current step
+  std::vector<double> radius, mass, inertia;         // gravitational (true) mass
+  std::vector<double> inv_mass, inv_inertia;         // inertial (possibly density-scaled)
+  std::vector<std::uint8_t> fixed;                   // velocity-controlled (grips, tests)
+  std::vector<double> x_at_build, y_at_build;
+  std::size_t size() const { return x.size(); }
+  void resize(std::size_t n);
+  void add(double px, double py, double r, double density);
+  void set_radius(std::size_t i, double r, double density);
+};
+
+// Flat joints, one per bonded grain pair, per-element state in dense arrays.
+struct FlatJointSet {
+  int element_count = 3;
+  double tan_friction_angle = 0.0, friction = 0.0;
+  std::vector<std::int32_t> first, second;  // particle indices, first < second
+  std::vector<double> half_length, kn, ks, tensile, cohesion;
+  std::vector<double> gap, rotation;  // g_s, theta_b
+  std::vector<double> tau;            // [bond * element_count + e]
+  std::vector<std::uint8_t> state;    // ElementState, same layout
+  std::vector<std::uint8_t> removed;  // no bonded element and faces far apart
+  std::size_t size() const { return first.size(); }
+  void add(std::int32_t i, std::int32_t j, double r_i, double r_j, const FlatJointOptions& o,
+           double initial_gap = 0.0, bool bonded = true);
+  InterfaceProperties properties(std::size_t k) const {
+    return {half_length[k],     kn[k],    ks[k],        tensile[k], cohesion[k],
+            tan_friction_angle, friction, element_count};
+  }
+};
+
+// Linear model (deformability method, note section 2) for unbonded grain contacts. Contacts come
+// from the neighbour list; the shear force is history keyed by the particle pair.
+struct LinearContactModel {
+  double E_star = 1e9, stiffness_ratio = 2.0, friction = 0.0;
+};
+struct LinearContacts {
+  std::vector<std::int32_t> first, second;
+  std::vector<double> shear_force;
+  std::size_t size() const { return first.size(); }
+};
+
+// An axis-aligned frictionless rigid wall (platen, vessel side). normal_sign = +1: particles on
+// the positive side of the wall.
+struct Wall {
+  int axis = 1;  // 0: x = position, 1: y = position
+  double position = 0.0;
+  double normal_sign = 1.0;
+  double velocity = 0.0;  // along the axis
+  double E_star = 1e9;    // Kn = 2 E* (A = 2R, L = R)
+  double force = 0.0;     // total normal force pushed onto the wall by particles this step (>= 0)
+  double moved_since_build = 0.0;
+  std::vector<std::int32_t> near;  // particles within reach since the last rebuild
+};
+inline Wall make_wall(int axis, double position, double normal_sign, double velocity,
+                      double E_star) {
+  Wall w;
+  w.axis = axis;
+  w.position = position;
+  w.normal_sign = normal_sign;
+  w.velocity = velocity;
+  w.E_star = E_star;
+  return w;
+}
+
+class World {
+ public:
+  Particles particles;
+  FlatJointSet joints;
+  LinearContacts contacts;
+  LinearContactModel linear;
+  std::vector<Wall> walls;
+  RunControl control;
+  double timestep = 0.0;
+  double fixed_timestep = 0.0;  // > 0: use this instead of the stiffness-based one (tests)
+  long step_count = 0;
+  double time = 0.0;  // simulated time [s]
+  long tensile_breaks = 0, shear_breaks = 0;
+  std::vector<CrackEvent> cracks;
+  double skin = 0.0;  // neighbour-list skin [m]; set from the radii when 0
+
+  // Runs n steps; returns false and fills failure when the run went unstable.
+  bool run(long n);
+  void step();
+  void rebuild();                    // neighbour list, CSR, wall near-lists, timestep
+  double compute_stable_timestep();  // and applies density scaling
+  // Mechanical ratio: mean unbalanced force over mean contact force (note 9.5).
+  double mechanical_ratio() const;
+  double mean_contacts_per_particle() const;
+  // Checks for NaN, blow-up and escape; fills failure_status/message when bad.
+  bool healthy();
+  RunStatus failure_status = RunStatus::kCompleted;
+  std::string failure_message;
+  // Domain the particles must stay in (escape check).
+  double bound_xmin = -1e9, bound_xmax = 1e9, bound_ymin = -1e9, bound_ymax = 1e9;
+  double speed_limit = 1e9;
+
+  // Forces on one bond/contact as computed by the batch loop (for tests).
+  void compute_contact_forces();
+  double slot_fx(std::size_t slot) const { return slot_fx_[slot]; }
+  double slot_fy(std::size_t slot) const { return slot_fy_[slot]; }
+  double slot_moment_first(std::size_t slot) const { return slot_m1_[slot]; }
+  double slot_moment_second(std::size_t slot) const { return slot_m2_[slot]; }
+  // Normal force (tension +) of the last evaluation of bond k, and its moment on piece 2.
+  std::vector<double> bond_normal_force, bond_moment;
+
+ private:
+  template <bool kLog>
+  void flat_joint_forces();
+  void linear_forces();
+  void gather();
+  void wall_forces();
+  void integrate();
+  bool needs_rebuild() const;
+
+  std::vector<double> slot_fx_, slot_fy_, slot_m1_, slot_m2_;
+  std::vector<std::int32_t> incident_offset_, incident_;  // CSR: slot*2 + (particle is second)
+  double max_disp_sq_ = 0.0;
+  double max_radius_ = 0.0;
+  bool built_ = false;
+};
+
+// State hash (FNV-1a over the bytes of positions, velocities, spins and bond states) for the
+// determinism tests.
+std::uint64_t state_hash(const World& world);
+
+}  // namespace rockcal::solver
