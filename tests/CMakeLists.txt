@@ -1,1 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# Solver tests see the solver's private headers: they check the contact laws and integrator
+# directly, the way LAMMPS' force-style tests do.
+add_executable(solver_tests
+  two_disk_test.cpp
+  flat_joint_test.cpp
+  hexagonal_packing_test.cpp
+  specimen_test.cpp
+  stability_test.cpp
+  determinism_test.cpp)
+target_include_directories(solver_tests PRIVATE ${PROJECT_SOURCE_DIR}/solver/src)
+target_link_libraries(solver_tests PRIVATE rockcal_solver GTest::gtest_main)
+gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+add_executable(cli_tests scene_file_test.cpp)
+target_link_libraries(cli_tests PRIVATE rockcal_cli_lib GTest::gtest_main)
+target_compile_definitions(cli_tests PRIVATE ROCKCAL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

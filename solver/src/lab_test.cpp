@@ -127,6 +127,19 @@ LabResult run_lab_test(const Specimen& sp, const FlatJointOptions& c, const Load
   for (const std::string& e : {c.validate(), load.validate(), control.validate()})
     if (!e.empty()) throw std::invalid_argument(e);
   if (sp.particles.size() < 2) throw std::invalid_argument("specimen has no particles");
+  for (std::size_t i = 0; i < sp.particles.size(); ++i)
+    if (!(sp.particles.radius[i] > 0.0) || !std::isfinite(sp.particles.x[i]) ||
+        !std::isfinite(sp.particles.y[i]))
+      throw std::invalid_argument("specimen particle " + std::to_string(i) +
+                                  ": radius must be > 0 and position finite (radius = " +
+                                  std::to_string(sp.particles.radius[i]) + ")");
+  for (std::size_t k = 0; k < sp.bonds.size(); ++k)
+    if (sp.bonds.first_index[k] < 0 || sp.bonds.second_index[k] < 0 ||
+        std::size_t(std::max(sp.bonds.first_index[k], sp.bonds.second_index[k])) >=
+            sp.particles.size() ||
+        sp.bonds.first_index[k] == sp.bonds.second_index[k])
+      throw std::invalid_argument("specimen bond " + std::to_string(k) +
+                                  " refers to a particle that does not exist");
   const auto start = std::chrono::steady_clock::now();
   const bool compression = load.kind == LabTestKind::kUniaxialCompression;
   World w = make_world(sp, c, control);

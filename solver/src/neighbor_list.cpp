@@ -15,9 +15,15 @@ void find_neighbor_pairs(const std::vector<double>& x, const std::vector<double>
   const auto [xmin_it, xmax_it] = std::minmax_element(x.begin(), x.end());
   const auto [ymin_it, ymax_it] = std::minmax_element(y.begin(), y.end());
   const double xmin = *xmin_it, ymin = *ymin_it;
-  const double cell = 2.0 * max_radius + skin;
-  const int nx = std::max(1, int((*xmax_it - xmin) / cell) + 1);
-  const int ny = std::max(1, int((*ymax_it - ymin) / cell) + 1);
+  // Cells no smaller than the largest pair reach; enlarged if the extent would need more than
+  // ~4 cells per particle (a scattered or exploding assembly must not allocate a huge grid).
+  const double extent_x = *xmax_it - xmin, extent_y = *ymax_it - ymin;
+  double cell = 2.0 * max_radius + skin;
+  const double cells_wanted = 4.0 * double(n) + 16.0;
+  if ((extent_x / cell + 1) * (extent_y / cell + 1) > cells_wanted)
+    cell = std::max(cell, std::sqrt((extent_x + cell) * (extent_y + cell) / cells_wanted) * 1.01);
+  const int nx = std::max(1, int(extent_x / cell) + 1);
+  const int ny = std::max(1, int(extent_y / cell) + 1);
   // Counting sort of particles into cells (stable, so the order within a cell is by index).
   std::vector<std::int32_t> cell_of(n), start(std::size_t(nx) * ny + 1, 0), sorted(n);
   for (std::size_t i = 0; i < n; ++i) {

@@ -443,11 +443,20 @@ double World::compute_stable_timestep() {
   return dt;
 }
 
-void World::step() {
-  if (needs_rebuild()) rebuild();
+void World::compute_loads() {
+  if (needs_rebuild()) {
+    // Something moved far: make sure it is not a blow-up before building on it.
+    if (built_ && !healthy()) return;
+    rebuild();
+  }
   compute_contact_forces();
   gather();
   wall_forces();
+}
+
+void World::step() {
+  compute_loads();
+  if (failure_status != RunStatus::kCompleted) return;
   integrate();
   ++step_count;
 }
@@ -486,6 +495,7 @@ bool World::healthy() {
 bool World::run(long n) {
   for (long s = 0; s < n; ++s) {
     step();
+    if (failure_status != RunStatus::kCompleted) return false;
     if ((step_count & 63) == 0 && !healthy()) return false;
   }
   return true;

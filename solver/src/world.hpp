@@ -116,6 +116,8 @@ class World {
   double bound_xmin = -1e9, bound_xmax = 1e9, bound_ymin = -1e9, bound_ymax = 1e9;
   double speed_limit = 1e9;
 
+  // Contact forces, gather and walls for the current configuration (a step without integration).
+  void compute_loads();
   // Forces on one bond/contact as computed by the batch loop (for tests).
   void compute_contact_forces();
   double slot_fx(std::size_t slot) const { return slot_fx_[slot]; }

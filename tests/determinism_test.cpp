@@ -1,0 +1,51 @@
+// Same inputs and seed give the same numbers for 1 and 2 threads and on repetition (Box2D
+// test_determinism style): the final state hash is pinned.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+
+#include "rockcal/solver/lab_test.hpp"
+#include "rockcal/solver/specimen.hpp"
+
+namespace rockcal::solver {
+namespace {
+
+std::uint64_t hash(const LabResult& r) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const void* p, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i)
+      h = (h ^ static_cast<const unsigned char*>(p)[i]) * 1099511628211ull;
+  };
+  mix(r.final_particles.x.data(), r.final_particles.x.size() * sizeof(double));
+  mix(r.final_particles.y.data(), r.final_particles.y.size() * sizeof(double));
+  mix(r.final_rotation.data(), r.final_rotation.size() * sizeof(double));
+  for (const CurvePoint& p : r.curve) mix(&p.axial_stress, sizeof(double));
+  mix(&r.tensile_cracks, sizeof r.tensile_cracks);
+  mix(&r.shear_cracks, sizeof r.shear_cracks);
+  return h;
+}
+
+TEST(Determinism, ThreadCountAndRepetitionDoNotChangeTheResult) {
+  SpecimenOptions so;
+  so.width_over_d = 8;
+  so.seed = 42;
+  const FlatJointOptions fj;
+  const Specimen sp = generate_specimen(so, fj, {});
+  LoadingOptions load;
+  RunControl one, two;
+  two.threads = 2;
+  two.record_cracks = true;  // crack logging must not change the physics either
+  const LabResult a = run_lab_test(sp, fj, load, one);
+  const LabResult b = run_lab_test(sp, fj, load, two);
+  const LabResult c = run_lab_test(sp, fj, load, one);
+  ASSERT_TRUE(usable(a.status)) << a.message;
+  EXPECT_EQ(hash(a), hash(b));
+  EXPECT_EQ(hash(a), hash(c));
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(b.cracks.size(), std::size_t(b.tensile_cracks + b.shear_cracks));
+  // Pinned: a change of this value means the numbers changed (say why in the commit).
+  EXPECT_EQ(hash(a), 9088596951629777519ull) << "pinned hash; update deliberately";
+}
+
+}  // namespace
+}  // namespace rockcal::solver

@@ -1,0 +1,65 @@
+// Scene files: the shipped example reads and round-trips; bad input names file, key and range.
+#include "scene_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+namespace rockcal::cli {
+namespace {
+
+std::string write_temp(const std::string& text) {
+  static int n = 0;
+  const std::string path = ::testing::TempDir() + "scene_" + std::to_string(n++) + ".toml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    read_scene(write_temp(text));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SceneFile, ShippedHawkesburyReadsInSiUnits) {
+  const Scene s = read_scene(std::string(ROCKCAL_DATA_DIR) + "/scenes/hawkesbury.toml");
+  EXPECT_DOUBLE_EQ(s.specimen.width, 0.054);
+  EXPECT_DOUBLE_EQ(s.flat_joint.E_star, 11.4e9);
+  EXPECT_DOUBLE_EQ(s.flat_joint.cohesion, 28.2e6);
+  EXPECT_NEAR(s.flat_joint.friction_angle, 25.0 * 3.14159265358979 / 180, 1e-12);
+  EXPECT_EQ(s.flat_joint.element_count, 3);
+}
+
+TEST(SceneFile, RoundTripsThroughToml) {
+  const Scene a = read_scene(std::string(ROCKCAL_DATA_DIR) + "/scenes/hawkesbury.toml");
+  const Scene b = read_scene(write_temp(scene_to_toml(a)));
+  EXPECT_EQ(scene_to_toml(a), scene_to_toml(b));
+}
+
+TEST(SceneFile, UnknownKeyIsNamedWithTheFile) {
+  const std::string e = error_of("[flat_joint]\nE_star = 3\n");
+  EXPECT_NE(e.find("unknown key flat_joint.E_star"), std::string::npos) << e;
+  EXPECT_NE(e.find(".toml"), std::string::npos) << e;
+  EXPECT_NE(e.find("E_star_GPa"), std::string::npos) << e;  // lists the allowed keys
+}
+
+TEST(SceneFile, OutOfRangeValuesNameKeyAndRange) {
+  EXPECT_NE(error_of("[specimen]\nporosity = 0.7\n")
+                .find("specimen.porosity = 0.7 is outside the allowed range (0, 0.5)"),
+            std::string::npos);
+  EXPECT_NE(error_of("[flat_joint]\nelement_count = 0\n").find("flat_joint.element_count"),
+            std::string::npos);
+  EXPECT_NE(error_of("[flat_joint]\nelement_count = 2.5\n").find("must be an integer"),
+            std::string::npos);
+  EXPECT_NE(error_of("[specimen]\nwidth_mm = -54\n").find("specimen.width"), std::string::npos);
+  EXPECT_NE(error_of("[test]\nkind = \"shear\"\n").find("test.kind"), std::string::npos);
+  EXPECT_NE(error_of("[specimen]\nporosity = nan\n").find("finite"), std::string::npos);
+  EXPECT_NE(error_of("[specimen\n").find(":1:"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rockcal::cli
