@@ -11,7 +11,10 @@ namespace {
 
 std::string write_temp(const std::string& text) {
   static int n = 0;
-  const std::string path = ::testing::TempDir() + "scene_" + std::to_string(n++) + ".toml";
+  // Named after the running test: ctest runs tests as parallel processes.
+  const std::string path = ::testing::TempDir() + "scene_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+                           std::to_string(n++) + ".toml";
   std::ofstream(path) << text;
   return path;
 }
