@@ -61,14 +61,14 @@ TEST(FlatJoint, TensionCaseAndItsBreakage) {
   World w = two_grains();
   w.particles.vy[1] = 0.05;
   ASSERT_TRUE(w.run(20000));
-  EXPECT_NEAR(w.bond_normal_force[0], 2.32e7, 2.32e7 * 1e-3);  // kn A delta, tension
-  EXPECT_NEAR(w.bond_moment[0], 0.0, 1.0);
+  EXPECT_NEAR(w.bond_normal_force(0), 2.32e7, 2.32e7 * 1e-3);  // kn A delta, tension
+  EXPECT_NEAR(w.bond_moment(0), 0.0, 1.0);
   // Strengths to ~0 and one cycle with the grains at rest: every element breaks in tension.
   set_strengths(w, 1e-3);
   w.particles.vy[1] = 0.0;
   ASSERT_TRUE(w.run(1));
   EXPECT_EQ(w.tensile_breaks, 4);
-  EXPECT_EQ(w.bond_normal_force[0], 0.0);
+  EXPECT_EQ(w.bond_normal_force(0), 0.0);
   EXPECT_EQ(w.slot_fy(0), 0.0);
 }
 
@@ -77,9 +77,9 @@ TEST(FlatJoint, BendingCaseAndInterlockAfterBreakage) {
   w.particles.spin[0] = -10.0;
   w.particles.spin[1] = 10.0;
   ASSERT_TRUE(w.run(20000));
-  EXPECT_NEAR(std::fabs(w.bond_moment[0]), 7.733e4, 7.733e4 * 1e-3);  // kn I theta
-  EXPECT_NEAR(w.bond_normal_force[0], 0.0, 1.0);
-  EXPECT_LT(w.bond_moment[0], 0.0);  // resists the positive relative rotation
+  EXPECT_NEAR(std::fabs(w.bond_moment(0)), 7.733e4, 7.733e4 * 1e-3);  // kn I theta
+  EXPECT_NEAR(w.bond_normal_force(0), 0.0, 1.0);
+  EXPECT_LT(w.bond_moment(0), 0.0);  // resists the positive relative rotation
   set_strengths(w, 1e-3);
   w.particles.spin[0] = w.particles.spin[1] = 0.0;
   ASSERT_TRUE(w.run(1));
@@ -87,8 +87,8 @@ TEST(FlatJoint, BendingCaseAndInterlockAfterBreakage) {
   // is not exceeded), and carries the same load bonded or not.
   EXPECT_EQ(w.tensile_breaks, 2);
   // The closed half still carries kn theta R^3/3 and a compression kn theta R^2/2.
-  EXPECT_NEAR(std::fabs(w.bond_moment[0]), 3.867e4, 3.867e4 * 1e-3);
-  EXPECT_NEAR(w.bond_normal_force[0], -1.16e7, 1.16e7 * 1e-3);
+  EXPECT_NEAR(std::fabs(w.bond_moment(0)), 3.867e4, 3.867e4 * 1e-3);
+  EXPECT_NEAR(w.bond_normal_force(0), -1.16e7, 1.16e7 * 1e-3);
 }
 
 TEST(FlatJoint, PureBendingFirstBreakAtOuterCentroid) {
@@ -111,26 +111,26 @@ TEST(FlatJoint, PureBendingFirstBreakAtOuterCentroid) {
 TEST(FlatJoint, GappedJointCarriesNothingUntilTheGapCloses) {
   World w = two_grains();
   w.joints.gap[0] = 1e-4;  // gapped: faces 0.1 mm apart, unbonded
-  for (auto& s : w.joints.state) s = kNeverBonded;
+  w.joints.unbond(0);
   w.particles.vy[1] = -0.05;  // approach: 5e-8 m per step
   ASSERT_TRUE(w.run(1999));
-  EXPECT_EQ(w.bond_normal_force[0], 0.0);
+  EXPECT_EQ(w.bond_normal_force(0), 0.0);
   ASSERT_TRUE(w.run(2001));  // 4000 steps: closed by 1e-4 m
   const double closure = 4000 * 5e-8 - 1e-4;
-  EXPECT_NEAR(w.bond_normal_force[0], -2.32e12 * 0.01 * closure, 2.32e7 * 1e-6);
+  EXPECT_NEAR(w.bond_normal_force(0), -2.32e12 * 0.01 * closure, 2.32e7 * 1e-6);
 }
 
 TEST(FlatJoint, UnbondedInterfaceSlipsAtCoulombLimit) {
   World w = two_grains();
-  for (auto& s : w.joints.state) s = kNeverBonded;  // slit
+  w.joints.unbond(0);  // slit
   w.joints.friction = 0.5;
   w.particles.vy[1] = -0.01;
   ASSERT_TRUE(w.run(1000));  // closed by 1e-5 m
-  ASSERT_LT(w.bond_normal_force[0], 0.0);
+  ASSERT_LT(w.bond_normal_force(0), 0.0);
   w.particles.vy[1] = 0.0;
   w.particles.vx[1] = 0.05;  // shear
   ASSERT_TRUE(w.run(2000));
-  const double normal = w.bond_normal_force[0];  // the normal tilts slightly while shearing
+  const double normal = w.bond_normal_force(0);  // the normal tilts slightly while shearing
   // t = -x here (n = +y): a positive F_s pushes piece 2 back against its +x slip.
   const double shear = shear_resultant(w);
   EXPECT_NEAR(std::fabs(shear), 0.5 * std::fabs(normal), 1e-4 * std::fabs(normal));
@@ -145,7 +145,7 @@ TEST(FlatJoint, PureShearFailureAtCohesionPlusFrictionTimesCompression) {
   w.joints.friction = 0.3;
   w.particles.vy[1] = -0.01;
   ASSERT_TRUE(w.run(500));  // uniform compression sigma = -kn * 5e-6 m
-  const double sigma = w.bond_normal_force[0] / 0.01;
+  const double sigma = w.bond_normal_force(0) / 0.01;
   ASSERT_LT(sigma, 0.0);
   w.particles.vy[1] = 0.0;
   w.particles.vx[1] = 0.01;
@@ -153,7 +153,7 @@ TEST(FlatJoint, PureShearFailureAtCohesionPlusFrictionTimesCompression) {
   long breaks_at = -1;
   for (int s = 0; s < 200000 && breaks_at < 0; ++s) {
     const double before = std::fabs(shear_resultant(w));
-    const double sigma_before = w.bond_normal_force[0] / 0.01;
+    const double sigma_before = w.bond_normal_force(0) / 0.01;
     ASSERT_TRUE(w.run(1));
     if (w.shear_breaks > 0) {
       breaks_at = s;
@@ -169,7 +169,7 @@ TEST(FlatJoint, PureShearFailureAtCohesionPlusFrictionTimesCompression) {
   EXPECT_NEAR(peak, strength, 2e-3 * strength);
   // Residual: Coulomb with mu on the compression.
   ASSERT_TRUE(w.run(2000));
-  EXPECT_NEAR(std::fabs(shear_resultant(w)), 0.3 * std::fabs(w.bond_normal_force[0]),
+  EXPECT_NEAR(std::fabs(shear_resultant(w)), 0.3 * std::fabs(w.bond_normal_force(0)),
               1e-6 * strength);
 }
 
@@ -179,6 +179,7 @@ struct RandomInterface {
   double gap = 0, rotation = 0;
   double tau[4] = {0, 0, 0, 0};
   std::uint8_t state[4] = {kBonded, kBonded, kBonded, kBonded};
+  bool intact = true;
 };
 
 RandomInterface random_interface(Random& rng, bool bonded) {
@@ -190,6 +191,9 @@ RandomInterface random_interface(Random& rng, bool bonded) {
     r.tau[e] = rng.uniform(-1e6, 1e6);
     r.state[e] = bonded ? kBonded : (e % 2 ? kBrokenTension : kBrokenShear);
   }
+  r.intact = bonded;
+  if (bonded)  // an intact interface has one shear stress
+    for (int e = 1; e < 4; ++e) r.tau[e] = r.tau[0];
   return r;
 }
 
@@ -206,7 +210,7 @@ TEST(FlatJoint, ForcesAreDerivativesOfTheStoredEnergy) {
       };
       RandomInterface c = s;
       const InterfaceResultant r =
-          advance_interface(c.p, c.gap, c.rotation, c.tau, c.state, 0.0, 0.0, 0.0);
+          advance_interface(c.p, c.gap, c.rotation, c.tau, c.state, c.intact, 0.0, 0.0, 0.0);
       const double dEdg = (energy(s.gap + h, s.rotation) - energy(s.gap - h, s.rotation)) / (2 * h);
       const double dEdt =
           (energy(s.gap, s.rotation + hr) - energy(s.gap, s.rotation - hr)) / (2 * hr);
@@ -217,14 +221,41 @@ TEST(FlatJoint, ForcesAreDerivativesOfTheStoredEnergy) {
         // Shear: tau = -ks u_s, E = tau^2 A/(2 ks): dE/du_s = -F_s.
         RandomInterface a = s, b = s;
         const double du = 1e-12;
-        advance_interface(a.p, a.gap, a.rotation, a.tau, a.state, 0.0, du, 0.0);
-        advance_interface(b.p, b.gap, b.rotation, b.tau, b.state, 0.0, -du, 0.0);
+        advance_interface(a.p, a.gap, a.rotation, a.tau, a.state, a.intact, 0.0, du, 0.0);
+        advance_interface(b.p, b.gap, b.rotation, b.tau, b.state, b.intact, 0.0, -du, 0.0);
         const double dEdu = (interface_energy(a.p, a.gap, a.rotation, a.tau, a.state) -
                              interface_energy(b.p, b.gap, b.rotation, b.tau, b.state)) /
                             (2 * du);
         EXPECT_NEAR(r.shear_force, -dEdu, 1e-6 * std::fabs(r.shear_force) + 1e-3);
       }
     }
+  }
+}
+
+TEST(FlatJoint, IntactFastPathEqualsElementByElementSum) {
+  // The closed-form path for fully bonded interfaces must agree with the element sum, and hand
+  // over to it on the step of the first break.
+  Random rng(3);
+  for (int trial = 0; trial < 200; ++trial) {
+    RandomInterface fast = random_interface(rng, true);
+    fast.p.tensile = rng.uniform(1e6, 4e7);
+    fast.p.cohesion = rng.uniform(1e6, 4e7);
+    RandomInterface slow = fast;
+    slow.intact = false;
+    const double dUn = rng.uniform(-1e-7, 1e-7), dUs = rng.uniform(-1e-7, 1e-7);
+    const double dth = rng.uniform(-1e-4, 1e-4);
+    const InterfaceResultant a = advance_interface(fast.p, fast.gap, fast.rotation, fast.tau,
+                                                   fast.state, fast.intact, dUn, dUs, dth);
+    const InterfaceResultant b = advance_interface(slow.p, slow.gap, slow.rotation, slow.tau,
+                                                   slow.state, slow.intact, dUn, dUs, dth);
+    const double scale = std::fabs(b.normal_force) + std::fabs(b.shear_force) + 1.0;
+    EXPECT_NEAR(a.normal_force, b.normal_force, 1e-9 * scale);
+    EXPECT_NEAR(a.shear_force, b.shear_force, 1e-9 * scale);
+    EXPECT_NEAR(a.moment, b.moment, 1e-9 * scale * 1e-3);
+    EXPECT_EQ(a.tensile_breaks, b.tensile_breaks);
+    EXPECT_EQ(a.shear_breaks, b.shear_breaks);
+    EXPECT_EQ(fast.intact, a.tensile_breaks + a.shear_breaks == 0);
+    for (int e = 0; e < 4; ++e) EXPECT_EQ(fast.state[e], slow.state[e]);
   }
 }
 
@@ -270,10 +301,11 @@ TEST(FlatJoint, BatchLoopAndGatherEqualSinglePairSums) {
         (p.vy[j] + p.spin[j] * (cx - p.x[j])) - (p.vy[i] + p.spin[i] * (cx - p.x[i]));
     const double dt = before.timestep;
     const int ne = single.joints.element_count;
+    bool intact = single.joints.intact[k];
     const InterfaceResultant r = advance_interface(
         single.joints.properties(k), single.joints.gap[k], single.joints.rotation[k],
-        &single.joints.tau[k * ne], &single.joints.state[k * ne], (dvx * nx + dvy * ny) * dt,
-        (dvx * tx + dvy * ty) * dt, (p.spin[j] - p.spin[i]) * dt);
+        &single.joints.tau[k * ne], &single.joints.state[k * ne], intact,
+        (dvx * nx + dvy * ny) * dt, (dvx * tx + dvy * ty) * dt, (p.spin[j] - p.spin[i]) * dt);
     const double f2x = -r.normal_force * nx + r.shear_force * tx;
     const double f2y = -r.normal_force * ny + r.shear_force * ty;
     fx[j] += f2x, fy[j] += f2y, fx[i] -= f2x, fy[i] -= f2y;

@@ -55,9 +55,9 @@ inline void element_normal(double kn, double gap, double rotation, double a, dou
     } else {
       const double zero_gap_xi = gap / rotation;
       if (rotation > 0.0) {
-        c = std::fmax(a, zero_gap_xi);
+        c = a > zero_gap_xi ? a : zero_gap_xi;
       } else {
-        d = std::fmin(b, zero_gap_xi);
+        d = b < zero_gap_xi ? b : zero_gap_xi;
       }
     }
     if (c >= d) {
@@ -80,55 +80,99 @@ struct NoBreakLog {
 };
 
 // Advances one interface by the relative increments of piece 2 w.r.t. piece 1 and returns the
-// resultants. tau[] and state[] hold element_count entries.
+// resultants. tau[] and state[] hold element_count entries; `intact` is true while every element
+// is still bonded (set it from the states; the function clears it at the first break).
 template <class BreakLog = NoBreakLog>
 inline InterfaceResultant advance_interface(const InterfaceProperties& p, double& gap,
                                             double& rotation, double* tau, std::uint8_t* state,
-                                            double dUn, double dUs, double dtheta,
+                                            bool& intact, double dUn, double dUs, double dtheta,
                                             BreakLog&& log = BreakLog{}) {
   gap += dUn;
   rotation += dtheta;
+  const double g = gap, th = rotation;
   InterfaceResultant r{0.0, 0.0, 0.0, 0, 0};
   const int n = p.element_count;
   const double length = 2.0 * p.half_length / n;
+  if (intact) {
+    // Fast path, exact while every element is bonded: all elements have seen the same shear
+    // increments, so they share one tau; the weakest element (highest centroid stress, which
+    // also has the lowest shear strength) is an outer one. Resultants are the parallel-bond
+    // closed forms F = kn A g, M = -kn I theta (note 4.7).
+    const double t = tau[0] - p.ks * dUs;
+    const double outer = p.half_length - 0.5 * length;
+    const double sigma_max = p.kn * (g + (th < 0.0 ? -th : th) * outer);
+    double strength = p.cohesion - sigma_max * p.tan_friction_angle;
+    if (strength < 0.0) strength = 0.0;
+    if (sigma_max < p.tensile && (t < 0.0 ? -t : t) < strength) {
+      for (int e = 0; e < n; ++e) tau[e] = t;
+      const double area = 2.0 * p.half_length;
+      r.normal_force = p.kn * area * g;
+      r.shear_force = t * area;
+      r.moment = -p.kn * th * area * p.half_length * p.half_length / 3.0;
+      return r;
+    }
+    intact = false;  // something breaks this step: evaluate element by element
+  }
+  const double own_inertia = length * length / 12.0;  // I_e / A_e of an element about its centroid
+  const double shear_increment = p.ks * dUs;
   for (int e = 0; e < n; ++e) {
     const double a = -p.half_length + e * length;
-    const double b = a + length;
-    double t = tau[e] - p.ks * dUs;
-    bool bonded = state[e] == kBonded;
+    const double centroid = a + 0.5 * length;
+    double t = tau[e] - shear_increment;
     double fn, m;
-    element_normal(p.kn, gap, rotation, a, b, bonded, fn, m);
-    if (bonded) {
-      const double centroid = a + 0.5 * length;
-      const double sigma = p.kn * (gap - rotation * centroid);
+    if (state[e] == kBonded) {
+      // Whole element loaded: F = kn A_e g_e, M = kn A_e (g xi_e - theta (xi_e^2 + L_e^2/12)).
+      const double sigma = p.kn * (g - th * centroid);  // centroid stress (tension +)
+      fn = sigma * length;
+      m = p.kn * length * (g * centroid - th * (centroid * centroid + own_inertia));
       std::uint8_t broke = 0;
       if (sigma >= p.tensile) {
         broke = kBrokenTension;
       } else {
-        const double strength = std::fmax(0.0, p.cohesion - sigma * p.tan_friction_angle);
-        if (std::fabs(t) >= strength) broke = kBrokenShear;
+        double strength = p.cohesion - sigma * p.tan_friction_angle;
+        if (strength < 0.0) strength = 0.0;
+        if ((t < 0.0 ? -t : t) >= strength) broke = kBrokenShear;
       }
-      if (broke) {
-        state[e] = broke;
-        bonded = false;
-        t = 0.0;
-        element_normal(p.kn, gap, rotation, a, b, false, fn, m);
-        if (broke == kBrokenTension) {
-          ++r.tensile_breaks;
-        } else {
-          ++r.shear_breaks;
-        }
-        log(e, broke);
+      if (!broke) {
+        tau[e] = t;
+        r.normal_force += fn;
+        r.shear_force += t * length;
+        r.moment += m;
+        continue;
       }
+      state[e] = broke;
+      t = 0.0;  // fj_resmode 0: the shear stress drops to zero
+      if (broke == kBrokenTension) {
+        ++r.tensile_breaks;
+      } else {
+        ++r.shear_breaks;
+      }
+      log(e, broke);
     }
-    if (!bonded) {
-      const double limit = -p.friction * fn / length;  // fn <= 0 when unbonded
-      if (std::fabs(t) > limit) t = std::copysign(limit, t);
-    }
+    element_normal(p.kn, g, th, a, a + length, false, fn, m);
+    const double limit = -p.friction * fn / length;  // fn <= 0 when unbonded
+    if ((t < 0.0 ? -t : t) > limit) t = t < 0.0 ? -limit : limit;
     tau[e] = t;
     r.normal_force += fn;
     r.shear_force += t * length;
     r.moment += m;
+  }
+  return r;
+}
+
+// Resultants of the current interface state without advancing it (for output and tests).
+inline InterfaceResultant interface_resultant(const InterfaceProperties& p, double gap,
+                                              double rotation, const double* tau,
+                                              const std::uint8_t* state) {
+  InterfaceResultant r{0.0, 0.0, 0.0, 0, 0};
+  const double length = 2.0 * p.half_length / p.element_count;
+  for (int e = 0; e < p.element_count; ++e) {
+    const double a = -p.half_length + e * length;
+    double fn, m;
+    element_normal(p.kn, gap, rotation, a, a + length, state[e] == kBonded, fn, m);
+    r.normal_force += fn;
+    r.moment += m;
+    r.shear_force += tau[e] * length;
   }
   return r;
 }

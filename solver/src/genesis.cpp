@@ -128,11 +128,13 @@ Specimen generate_specimen(const SpecimenOptions& o, const FlatJointOptions& con
     find_neighbor_pairs(x, y, r, installation_gap, max_r, first, second);
     std::vector<int> count(x.size(), 0);
     for (std::size_t k = 0; k < first.size(); ++k) ++count[first[k]], ++count[second[k]];
-    // Vessel walls count as contacts: a boundary grain held by two grains and a wall is not a
-    // floater (without this the removal cascades inwards from the walls).
+    // A vessel wall counts as one contact: a boundary grain held by two grains and a wall is
+    // not a floater (without this the removal cascades inwards from the walls), but a corner
+    // grain held by one grain is.
     for (std::size_t i = 0; i < x.size(); ++i)
-      count[i] += (x[i] - r[i] < installation_gap) + (o.width - x[i] - r[i] < installation_gap) +
-                  (y[i] - r[i] < installation_gap) + (o.height - y[i] - r[i] < installation_gap);
+      count[i] += std::min(
+          1, (x[i] - r[i] < installation_gap) + (o.width - x[i] - r[i] < installation_gap) +
+                 (y[i] - r[i] < installation_gap) + (o.height - y[i] - r[i] < installation_gap));
     std::vector<double> nx, ny, nr;
     for (std::size_t i = 0; i < x.size(); ++i)
       if (count[i] >= o.min_contacts) nx.push_back(x[i]), ny.push_back(y[i]), nr.push_back(r[i]);
@@ -142,6 +144,26 @@ Specimen generate_specimen(const SpecimenOptions& o, const FlatJointOptions& con
     x.swap(nx), y.swap(ny), r.swap(nr);
     if (x.size() < 2)
       throw std::runtime_error("specimen genesis failed: every particle was a floater");
+  }
+  // Renumber particles in row-major cell order (cells of one largest diameter) so that contacting
+  // particles are close in memory; bonds then come out sorted by (first, second).
+  {
+    const double cell = 2.0 * *std::max_element(r.begin(), r.end());
+    const std::int64_t columns = std::int64_t(o.width / cell) + 2;
+    std::vector<std::int64_t> key(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i)
+      key[i] =
+          std::int64_t(std::floor(y[i] / cell)) * columns + std::int64_t(std::floor(x[i] / cell));
+    std::vector<std::size_t> order(x.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+    std::vector<double> sx(x.size()), sy(x.size()), sr(x.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+      sx[i] = x[order[i]], sy[i] = y[order[i]], sr[i] = r[order[i]];
+    x.swap(sx), y.swap(sy), r.swap(sr);
+    find_neighbor_pairs(x, y, r, installation_gap, *std::max_element(r.begin(), r.end()), first,
+                        second);
   }
   out.particles.x = x;
   out.particles.y = y;

@@ -208,10 +208,14 @@ LabResult run_lab_test(const Specimen& sp, const FlatJointOptions& c, const Load
   Progress progress(control.progress, compression ? "ucs" : "tension");
   double next_sample = 0.0;
   bool armed = false;
-  double recent[4] = {0, 0, 0, 0};
-  int recent_count = 0;
   res.status = RunStatus::kStrainLimit;
-  const long chunk = 16;
+  // Measure every 16 steps, or more often when a step covers much strain (fast loading), so the
+  // curve keeps its sampling resolution.
+  const double strain_per_step = 2.0 * velocity * w.timestep / length0;
+  const long chunk = std::clamp(long(load.sample_strain / strain_per_step), 1L, 16L);
+  const long window = std::max(1L, 64 / chunk);
+  std::vector<double> recent(window, 0.0);
+  long recent_count = 0;
   while (true) {
     if (!w.run(chunk)) {
       res.status = w.failure_status;
@@ -219,10 +223,12 @@ LabResult run_lab_test(const Specimen& sp, const FlatJointOptions& c, const Load
       break;
     }
     Measurement m = measure();
-    // Peak and stop use the stress averaged over the last 4 chunks (64 steps), which filters the
-    // elastic waves of dynamic loading without delaying the quasi-static response.
-    recent[recent_count++ % 4] = m.stress;
-    m.stress = (recent[0] + recent[1] + recent[2] + recent[3]) / double(std::min(recent_count, 4));
+    // Peak and stop use the stress averaged over the last 64 steps, which filters the elastic
+    // waves of dynamic loading without delaying the quasi-static response.
+    recent[recent_count++ % window] = m.stress;
+    double sum = 0.0;
+    for (long k = 0; k < std::min(recent_count, window); ++k) sum += recent[k];
+    m.stress = sum / double(std::min(recent_count, window));
     if (m.stress > res.peak_stress) {
       res.peak_stress = m.stress;
       res.peak_strain = m.strain;

@@ -55,6 +55,7 @@ void FlatJointSet::add(std::int32_t i, std::int32_t j, double r_i, double r_j,
     state.push_back(bonded ? kBonded : kNeverBonded);
   }
   removed.push_back(0);
+  intact.push_back(bonded ? 1 : 0);
 }
 
 namespace {
@@ -89,8 +90,9 @@ void World::flat_joint_forces() {
       const std::int32_t i = joints.first[k], j = joints.second[k];
       const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
       const double dist = std::sqrt(dx * dx + dy * dy);
-      const double nx = dx / dist, ny = dy / dist;  // n from piece 1 to piece 2
-      const double tx = -ny, ty = nx;               // t = z x n
+      const double inv_dist = 1.0 / dist;
+      const double nx = dx * inv_dist, ny = dy * inv_dist;  // n from piece 1 to piece 2
+      const double tx = -ny, ty = nx;                       // t = z x n
       const double gc = dist - p.radius[i] - p.radius[j];
       const double arm = p.radius[i] + 0.5 * gc;
       const double cx = p.x[i] + arm * nx, cy = p.y[i] + arm * ny;
@@ -103,11 +105,12 @@ void World::flat_joint_forces() {
       const double dUn = dux * nx + duy * ny, dUs = dux * tx + duy * ty;
       const double dtheta = (p.spin[j] - p.spin[i]) * dt;
       const InterfaceProperties props = joints.properties(k);
+      bool intact = joints.intact[k];
       InterfaceResultant r;
       if constexpr (kLog) {
         r = advance_interface(
             props, joints.gap[k], joints.rotation[k], &joints.tau[k * ne], &joints.state[k * ne],
-            dUn, dUs, dtheta, [&](int e, std::uint8_t mode) {
+            intact, dUn, dUs, dtheta, [&](int e, std::uint8_t mode) {
               const double le = 2.0 * props.half_length / ne;
               const double xi = -props.half_length + (e + 0.5) * le;
               double angle = std::atan2(ty, tx);
@@ -119,12 +122,11 @@ void World::flat_joint_forces() {
             });
       } else {
         r = advance_interface(props, joints.gap[k], joints.rotation[k], &joints.tau[k * ne],
-                              &joints.state[k * ne], dUn, dUs, dtheta);
+                              &joints.state[k * ne], intact, dUn, dUs, dtheta);
       }
+      joints.intact[k] = intact;
       nt += r.tensile_breaks;
       ns += r.shear_breaks;
-      bond_normal_force[k] = r.normal_force;
-      bond_moment[k] = r.moment;
       // Force on piece 2: -F_n n + F_s t (F_n tension positive).
       const double fx = -r.normal_force * nx + r.shear_force * tx;
       const double fy = -r.normal_force * ny + r.shear_force * ty;
@@ -176,7 +178,8 @@ void World::linear_forces() {
       continue;
     }
     const double dist = std::sqrt(dist2);
-    const double nx = dx / dist, ny = dy / dist, tx = -ny, ty = nx;
+    const double inv_dist = 1.0 / dist;
+    const double nx = dx * inv_dist, ny = dy * inv_dist, tx = -ny, ty = nx;
     const double overlap = reach - dist;
     const double arm = ri - 0.5 * overlap;
     const double cx = p.x[i] + arm * nx, cy = p.y[i] + arm * ny;
@@ -211,38 +214,14 @@ void World::compute_contact_forces() {
   linear_forces();
 }
 
-void World::gather() {
-  const std::size_t n = particles.size();
-  Particles& p = particles;
-  const int threads = control.threads;
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    double fx = 0.0, fy = 0.0, m = 0.0;
-    for (std::int32_t e = incident_offset_[i]; e < incident_offset_[i + 1]; ++e) {
-      const std::int32_t code = incident_[e];
-      const std::int32_t s = code >> 1;
-      if (code & 1) {
-        fx += slot_fx_[s];
-        fy += slot_fy_[s];
-        m += slot_m2_[s];
-      } else {
-        fx -= slot_fx_[s];
-        fy -= slot_fy_[s];
-        m += slot_m1_[s];
-      }
-    }
-    p.fx[i] = fx;
-    p.fy[i] = fy;
-    p.moment[i] = m;
-  }
-}
-
 void World::wall_forces() {
+  // Serial over the short near-lists, so each wall's total is summed in a fixed order; the
+  // particle side goes to wall_fx_/wall_fy_, read by the gather.
   Particles& p = particles;
   for (Wall& w : walls) {
     double total = 0.0;
     const double* coord = w.axis == 0 ? p.x.data() : p.y.data();
-    double* force = w.axis == 0 ? p.fx.data() : p.fy.data();
+    double* force = w.axis == 0 ? wall_fx_.data() : wall_fy_.data();
     for (std::int32_t i : w.near) {
       const double overlap = p.radius[i] - w.normal_sign * (coord[i] - w.position);
       if (overlap <= 0.0) continue;
@@ -254,37 +233,62 @@ void World::wall_forces() {
   }
 }
 
-void World::integrate() {
+template <bool kIntegrate>
+void World::gather_and_integrate() {
   Particles& p = particles;
   const std::size_t n = p.size();
   const double dt = timestep, alpha = control.local_damping;
   const int threads = control.threads;
+  const std::int32_t* offset = incident_offset_.data();
+  const std::int32_t* incident = incident_.data();
+  const double *sfx = slot_fx_.data(), *sfy = slot_fy_.data();
+  const double *sm1 = slot_m1_.data(), *sm2 = slot_m2_.data();
   double max_sq = 0.0;
 #pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static) \
     reduction(max                                                               \
               : max_sq)
   for (std::size_t i = 0; i < n; ++i) {
-    if (!p.fixed[i]) {
-      // Local damping (Cundall 1987): F_d = -alpha |F| sign(v), per degree of freedom.
-      const double fx = p.fx[i], fy = p.fy[i], m = p.moment[i];
-      const double dfx = fx - alpha * std::fabs(fx) * ((p.vx[i] > 0) - (p.vx[i] < 0));
-      const double dfy = fy - alpha * std::fabs(fy) * ((p.vy[i] > 0) - (p.vy[i] < 0));
-      const double dm = m - alpha * std::fabs(m) * ((p.spin[i] > 0) - (p.spin[i] < 0));
-      p.vx[i] += dfx * p.inv_mass[i] * dt;
-      p.vy[i] += dfy * p.inv_mass[i] * dt;
-      p.spin[i] += dm * p.inv_inertia[i] * dt;
+    // Sum of this particle's slots in CSR order: the same order whatever the thread count.
+    double fx = wall_fx_[i], fy = wall_fy_[i], m = 0.0;
+    for (std::int32_t e = offset[i]; e < offset[i + 1]; ++e) {
+      const std::int32_t code = incident[e];
+      const std::int32_t s = code >> 1;
+      const double sign = (code & 1) ? 1.0 : -1.0;
+      fx += sign * sfx[s];
+      fy += sign * sfy[s];
+      m += (code & 1) ? sm2[s] : sm1[s];
     }
-    p.x[i] += p.vx[i] * dt;
-    p.y[i] += p.vy[i] * dt;
-    p.rotation[i] += p.spin[i] * dt;
-    const double ddx = p.x[i] - p.x_at_build[i], ddy = p.y[i] - p.y_at_build[i];
-    max_sq = std::max(max_sq, ddx * ddx + ddy * ddy);
+    p.fx[i] = fx;
+    p.fy[i] = fy;
+    p.moment[i] = m;
+    if constexpr (kIntegrate) {
+      if (!p.fixed[i]) {
+        // Local damping (Cundall 1987): F_d = -alpha |F| sign(v), per degree of freedom.
+        const double vx = p.vx[i], vy = p.vy[i], w = p.spin[i];
+        const double dfx = fx - alpha * std::fabs(fx) * ((vx > 0) - (vx < 0));
+        const double dfy = fy - alpha * std::fabs(fy) * ((vy > 0) - (vy < 0));
+        const double dm = m - alpha * std::fabs(m) * ((w > 0) - (w < 0));
+        p.vx[i] = vx + dfx * p.inv_mass[i] * dt;
+        p.vy[i] = vy + dfy * p.inv_mass[i] * dt;
+        p.spin[i] = w + dm * p.inv_inertia[i] * dt;
+      }
+      p.x[i] += p.vx[i] * dt;
+      p.y[i] += p.vy[i] * dt;
+      p.rotation[i] += p.spin[i] * dt;
+      const double ddx = p.x[i] - p.x_at_build[i], ddy = p.y[i] - p.y_at_build[i];
+      const double d2 = ddx * ddx + ddy * ddy;
+      max_sq = max_sq > d2 ? max_sq : d2;
+    }
   }
-  max_disp_sq_ = max_sq;
-  time += dt;
-  for (Wall& w : walls) {
-    w.position += w.velocity * dt;
-    w.moved_since_build += std::fabs(w.velocity * dt);
+  for (const Wall& w : walls)
+    for (std::int32_t i : w.near) wall_fx_[i] = wall_fy_[i] = 0.0;
+  if constexpr (kIntegrate) {
+    max_disp_sq_ = max_sq;
+    time += dt;
+    for (Wall& w : walls) {
+      w.position += w.velocity * dt;
+      w.moved_since_build += std::fabs(w.velocity * dt);
+    }
   }
 }
 
@@ -349,9 +353,9 @@ void World::rebuild() {
   slot_fy_.assign(slots, 0.0);
   slot_m1_.assign(slots, 0.0);
   slot_m2_.assign(slots, 0.0);
-  bond_normal_force.resize(joints.size(), 0.0);
-  bond_moment.resize(joints.size(), 0.0);
   incident_offset_.assign(n + 1, 0);
+  wall_fx_.assign(n, 0.0);
+  wall_fy_.assign(n, 0.0);
   auto pair_of = [&](std::size_t s, std::int32_t& a, std::int32_t& b) {
     if (s < joints.size()) {
       a = joints.first[s];
@@ -443,21 +447,24 @@ double World::compute_stable_timestep() {
   return dt;
 }
 
-void World::compute_loads() {
+bool World::prepare() {
   if (needs_rebuild()) {
     // Something moved far: make sure it is not a blow-up before building on it.
-    if (built_ && !healthy()) return;
+    if (built_ && !healthy()) return false;
     rebuild();
   }
   compute_contact_forces();
-  gather();
   wall_forces();
+  return true;
+}
+
+void World::compute_loads() {
+  if (prepare()) gather_and_integrate<false>();
 }
 
 void World::step() {
-  compute_loads();
-  if (failure_status != RunStatus::kCompleted) return;
-  integrate();
+  if (!prepare()) return;
+  gather_and_integrate<true>();
   ++step_count;
 }
 
@@ -521,6 +528,20 @@ double World::mean_contacts_per_particle() const {
     touching += dx * dx + dy * dy < r * r;
   }
   return p.size() ? 2.0 * double(touching) / double(p.size()) : 0.0;
+}
+
+double World::bond_normal_force(std::size_t k) const {
+  const int ne = joints.element_count;
+  return interface_resultant(joints.properties(k), joints.gap[k], joints.rotation[k],
+                             &joints.tau[k * ne], &joints.state[k * ne])
+      .normal_force;
+}
+
+double World::bond_moment(std::size_t k) const {
+  const int ne = joints.element_count;
+  return interface_resultant(joints.properties(k), joints.gap[k], joints.rotation[k],
+                             &joints.tau[k * ne], &joints.state[k * ne])
+      .moment;
 }
 
 std::uint64_t state_hash(const World& w) {

@@ -41,9 +41,15 @@ struct FlatJointSet {
   std::vector<double> tau;            // [bond * element_count + e]
   std::vector<std::uint8_t> state;    // ElementState, same layout
   std::vector<std::uint8_t> removed;  // no bonded element and faces far apart
+  std::vector<std::uint8_t> intact;   // every element still bonded (fast path)
   std::size_t size() const { return first.size(); }
   void add(std::int32_t i, std::int32_t j, double r_i, double r_j, const FlatJointOptions& o,
            double initial_gap = 0.0, bool bonded = true);
+  // Makes every element of joint k unbonded (a slit or gapped interface).
+  void unbond(std::size_t k) {
+    for (int e = 0; e < element_count; ++e) state[k * element_count + e] = kNeverBonded;
+    intact[k] = 0;
+  }
   InterfaceProperties properties(std::size_t k) const {
     return {half_length[k],     kn[k],    ks[k],        tensile[k], cohesion[k],
             tan_friction_angle, friction, element_count};
@@ -124,19 +130,22 @@ class World {
   double slot_fy(std::size_t slot) const { return slot_fy_[slot]; }
   double slot_moment_first(std::size_t slot) const { return slot_m1_[slot]; }
   double slot_moment_second(std::size_t slot) const { return slot_m2_[slot]; }
-  // Normal force (tension +) of the last evaluation of bond k, and its moment on piece 2.
-  std::vector<double> bond_normal_force, bond_moment;
+  // Normal force (tension +) of bond k in its current state, and its moment on piece 2.
+  double bond_normal_force(std::size_t k) const;
+  double bond_moment(std::size_t k) const;
 
  private:
   template <bool kLog>
   void flat_joint_forces();
   void linear_forces();
-  void gather();
   void wall_forces();
-  void integrate();
+  bool prepare();  // rebuild if needed, contact and wall forces; false on blow-up
+  template <bool kIntegrate>
+  void gather_and_integrate();
   bool needs_rebuild() const;
 
   std::vector<double> slot_fx_, slot_fy_, slot_m1_, slot_m2_;
+  std::vector<double> wall_fx_, wall_fy_;  // wall loads on particles, zero outside near-lists
   std::vector<std::int32_t> incident_offset_, incident_;  // CSR: slot*2 + (particle is second)
   double max_disp_sq_ = 0.0;
   double max_radius_ = 0.0;
