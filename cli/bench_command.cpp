@@ -25,6 +25,7 @@ struct BenchArgs {
   std::string csv_dir = "bench/results";
   std::string scene_path;
   bool skip_baseline = false;
+  int repeat = 3;
 };
 
 struct Timing {
@@ -53,9 +54,23 @@ int execute(const BenchArgs& a) {
       solver::generate_specimen(scene.specimen, scene.flat_joint, scene.run);
   const double genesis =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
+  // Interleaved repeats, best of each: a shared machine's noise only ever slows a run down.
   std::vector<Timing> timings;
-  if (!a.skip_baseline || a.threads == 1) timings.push_back(time_run(sp, scene, 1));
-  if (a.threads != 1) timings.push_back(time_run(sp, scene, a.threads));
+  for (int r = 0; r < a.repeat; ++r) {
+    std::vector<int> counts;
+    if (!a.skip_baseline || a.threads == 1) counts.push_back(1);
+    if (a.threads != 1) counts.push_back(a.threads);
+    for (std::size_t c = 0; c < counts.size(); ++c) {
+      Timing t = time_run(sp, scene, counts[c]);
+      std::cerr << fmt::format("bench: repeat {} threads {}: {:.3g} particle-steps/s\n", r + 1,
+                               counts[c], t.rate);
+      if (timings.size() <= c) {
+        timings.push_back(std::move(t));
+      } else if (t.rate > timings[c].rate) {
+        timings[c] = std::move(t);
+      }
+    }
+  }
   char host[256] = "unknown";
   gethostname(host, sizeof host);
   std::filesystem::create_directories(a.csv_dir);
@@ -63,7 +78,7 @@ int execute(const BenchArgs& a) {
   const bool fresh = !std::filesystem::exists(csv);
   std::ofstream out(csv, std::ios::app);
   if (fresh)
-    out << "date,version,width_over_d,particles,threads,particle_steps_per_s,speedup_vs_1,"
+    out << "date,version,repeats,width_over_d,particles,threads,particle_steps_per_s,speedup_vs_1,"
            "contacts_per_particle,steps,test_seconds,genesis_seconds,UCS_MPa\n";
   const double base = timings.front().rate;
   const std::time_t now = std::time(nullptr);
@@ -77,10 +92,10 @@ int execute(const BenchArgs& a) {
         "UCS {:.2f} MPa [{}]\n",
         t.threads, t.rate, t.rate / base, r.particle_count, r.contacts_per_particle, r.steps,
         r.wall_seconds, genesis, r.peak_stress / 1e6, solver::to_string(r.status));
-    out << date << ',' << ROCKCAL_VERSION << ',' << a.width_over_d << ',' << r.particle_count << ','
-        << t.threads << ',' << t.rate << ',' << t.rate / base << ',' << r.contacts_per_particle
-        << ',' << r.steps << ',' << r.wall_seconds << ',' << genesis << ',' << r.peak_stress / 1e6
-        << '\n';
+    out << date << ',' << ROCKCAL_VERSION << ',' << a.repeat << ',' << a.width_over_d << ','
+        << r.particle_count << ',' << t.threads << ',' << t.rate << ',' << t.rate / base << ','
+        << r.contacts_per_particle << ',' << r.steps << ',' << r.wall_seconds << ',' << genesis
+        << ',' << r.peak_stress / 1e6 << '\n';
   }
   std::cout << "bench: results appended to " << csv << "\n";
   return 0;
@@ -99,6 +114,8 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--scene", args->scene_path, "scene TOML (default: built-in Hawkesbury)");
   cmd->add_option("--csv-dir", args->csv_dir, "where the per-machine CSV goes");
   cmd->add_flag("--skip-baseline", args->skip_baseline, "do not run the 1-thread baseline");
+  cmd->add_option("--repeat", args->repeat, "interleaved repeats; the best of each is reported")
+      ->check(CLI::Range(1, 100));
   cmd->callback([args]() { execute(*args); });
 }
 

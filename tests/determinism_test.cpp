@@ -30,10 +30,13 @@ TEST(Determinism, ThreadCountAndRepetitionDoNotChangeTheResult) {
   so.width_over_d = 8;
   so.seed = 42;
   const FlatJointOptions fj;
-  const Specimen sp = generate_specimen(so, fj, {});
-  LoadingOptions load;
   RunControl one, two;
   two.threads = 2;
+  const Specimen sp = generate_specimen(so, fj, one);
+  const Specimen sp2 = generate_specimen(so, fj, two);  // genesis is threaded too
+  ASSERT_EQ(sp.particles.x, sp2.particles.x);
+  ASSERT_EQ(sp.bonds.first_index, sp2.bonds.first_index);
+  LoadingOptions load;
   two.record_cracks = true;  // crack logging must not change the physics either
   const LabResult a = run_lab_test(sp, fj, load, one);
   const LabResult b = run_lab_test(sp, fj, load, two);

@@ -1,6 +1,7 @@
 #include "world.hpp"
 
 #include <omp.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
@@ -74,17 +75,16 @@ void World::flat_joint_forces() {
   const int ne = joints.element_count;
   const double dt = timestep;
   const Particles& p = particles;
+  ThreadScratch& scratch = scratch_[omp_get_thread_num()];
   long nt = 0, ns = 0;
-  const int threads = control.threads;
-  std::vector<std::vector<CrackEvent>> thread_cracks(kLog ? threads : 0);
-#pragma omp parallel num_threads(threads) if (threads > 1) reduction(+ : nt, ns)
   {
-    std::vector<CrackEvent>* local = nullptr;
-    if constexpr (kLog) local = &thread_cracks[omp_get_thread_num()];
-#pragma omp for schedule(static)
+    std::vector<CrackEvent>* local = &scratch.cracks;
+    (void)local;
+    // Orphaned worksharing: runs inside the step's parallel region, or serially outside one.
+#pragma omp for schedule(static) nowait
     for (std::size_t k = 0; k < n; ++k) {
       if (joints.removed[k]) {
-        slot_fx_[k] = slot_fy_[k] = slot_m1_[k] = slot_m2_[k] = 0.0;
+        slots_[k] = Slot{0.0, 0.0, 0.0, 0.0};
         continue;
       }
       const std::int32_t i = joints.first[k], j = joints.second[k];
@@ -130,10 +130,8 @@ void World::flat_joint_forces() {
       // Force on piece 2: -F_n n + F_s t (F_n tension positive).
       const double fx = -r.normal_force * nx + r.shear_force * tx;
       const double fy = -r.normal_force * ny + r.shear_force * ty;
-      slot_fx_[k] = fx;
-      slot_fy_[k] = fy;
-      slot_m2_[k] = r.moment + lever(cx, cy, p.x[j], p.y[j], fx, fy);
-      slot_m1_[k] = -r.moment + lever(cx, cy, p.x[i], p.y[i], -fx, -fy);
+      slots_[k] = Slot{fx, fy, -r.moment + lever(cx, cy, p.x[i], p.y[i], -fx, -fy),
+                       r.moment + lever(cx, cy, p.x[j], p.y[j], fx, fy)};
       // A fully broken interface whose faces separated by more than its length is deleted; the
       // pair then falls back to the linear model at the next rebuild (Potyondy 2012).
       if (r.tensile_breaks + r.shear_breaks > 0 || joints.gap[k] > 2.0 * props.half_length) {
@@ -145,15 +143,26 @@ void World::flat_joint_forces() {
       }
     }
   }
-  tensile_breaks += nt;
-  shear_breaks += ns;
-  if constexpr (kLog) {
-    std::size_t before = cracks.size();
-    for (auto& v : thread_cracks) cracks.insert(cracks.end(), v.begin(), v.end());
+  scratch.tensile_breaks = nt;
+  scratch.shear_breaks = ns;
+}
+
+void World::finish_contacts() {
+  // Serial: per-thread break counts and crack events merged in a fixed order.
+  std::size_t before = cracks.size();
+  for (ThreadScratch& t : scratch_) {
+    tensile_breaks += t.tensile_breaks;
+    shear_breaks += t.shear_breaks;
+    t.tensile_breaks = t.shear_breaks = 0;
+    if (!t.cracks.empty()) {
+      cracks.insert(cracks.end(), t.cracks.begin(), t.cracks.end());
+      t.cracks.clear();
+    }
+  }
+  if (cracks.size() > before)
     std::sort(cracks.begin() + before, cracks.end(), [](const CrackEvent& a, const CrackEvent& b) {
       return a.bond_index != b.bond_index ? a.bond_index < b.bond_index : a.element < b.element;
     });
-  }
 }
 
 void World::linear_forces() {
@@ -163,8 +172,7 @@ void World::linear_forces() {
   const Particles& p = particles;
   const double E_star = linear.E_star, inv_ratio = 1.0 / linear.stiffness_ratio;
   const double mu = linear.friction;
-  const int threads = control.threads;
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+#pragma omp for schedule(static)
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t s = offset + k;
     const std::int32_t i = contacts.first[k], j = contacts.second[k];
@@ -174,7 +182,7 @@ void World::linear_forces() {
     const double reach = ri + rj;
     if (dist2 >= reach * reach) {
       contacts.shear_force[k] = 0.0;  // separated: history ends
-      slot_fx_[s] = slot_fy_[s] = slot_m1_[s] = slot_m2_[s] = 0.0;
+      slots_[s] = Slot{0.0, 0.0, 0.0, 0.0};
       continue;
     }
     const double dist = std::sqrt(dist2);
@@ -197,21 +205,9 @@ void World::linear_forces() {
     if (std::fabs(fs) > limit) fs = std::copysign(limit, fs);
     contacts.shear_force[k] = fs;
     const double fx = fn * nx + fs * tx, fy = fn * ny + fs * ty;  // on piece 2
-    slot_fx_[s] = fx;
-    slot_fy_[s] = fy;
-    slot_m2_[s] = lever(cx, cy, p.x[j], p.y[j], fx, fy);
-    slot_m1_[s] = lever(cx, cy, p.x[i], p.y[i], -fx, -fy);
+    slots_[s] = Slot{fx, fy, lever(cx, cy, p.x[i], p.y[i], -fx, -fy),
+                     lever(cx, cy, p.x[j], p.y[j], fx, fy)};
   }
-}
-
-void World::compute_contact_forces() {
-  if (!built_) rebuild();
-  if (control.record_cracks) {
-    flat_joint_forces<true>();
-  } else {
-    flat_joint_forces<false>();
-  }
-  linear_forces();
 }
 
 void World::wall_forces() {
@@ -238,25 +234,21 @@ void World::gather_and_integrate() {
   Particles& p = particles;
   const std::size_t n = p.size();
   const double dt = timestep, alpha = control.local_damping;
-  const int threads = control.threads;
   const std::int32_t* offset = incident_offset_.data();
   const std::int32_t* incident = incident_.data();
-  const double *sfx = slot_fx_.data(), *sfy = slot_fy_.data();
-  const double *sm1 = slot_m1_.data(), *sm2 = slot_m2_.data();
+  const Slot* slots = slots_.data();
   double max_sq = 0.0;
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static) \
-    reduction(max                                                               \
-              : max_sq)
+#pragma omp for schedule(static) nowait
   for (std::size_t i = 0; i < n; ++i) {
     // Sum of this particle's slots in CSR order: the same order whatever the thread count.
     double fx = wall_fx_[i], fy = wall_fy_[i], m = 0.0;
     for (std::int32_t e = offset[i]; e < offset[i + 1]; ++e) {
       const std::int32_t code = incident[e];
-      const std::int32_t s = code >> 1;
+      const Slot& slot = slots[code >> 1];
       const double sign = (code & 1) ? 1.0 : -1.0;
-      fx += sign * sfx[s];
-      fy += sign * sfy[s];
-      m += (code & 1) ? sm2[s] : sm1[s];
+      fx += sign * slot.fx;
+      fy += sign * slot.fy;
+      m += (code & 1) ? slot.moment_second : slot.moment_first;
     }
     p.fx[i] = fx;
     p.fy[i] = fy;
@@ -280,16 +272,50 @@ void World::gather_and_integrate() {
       max_sq = max_sq > d2 ? max_sq : d2;
     }
   }
+  // Read by finish_step after the parallel region has joined.
+  scratch_[omp_get_thread_num()].max_disp_sq = max_sq;
+}
+
+void World::finish_step(bool integrated) {
   for (const Wall& w : walls)
     for (std::int32_t i : w.near) wall_fx_[i] = wall_fy_[i] = 0.0;
-  if constexpr (kIntegrate) {
-    max_disp_sq_ = max_sq;
-    time += dt;
-    for (Wall& w : walls) {
-      w.position += w.velocity * dt;
-      w.moved_since_build += std::fabs(w.velocity * dt);
-    }
+  if (!integrated) return;
+  double max_sq = 0.0;
+  for (const ThreadScratch& t : scratch_) max_sq = std::max(max_sq, t.max_disp_sq);
+  max_disp_sq_ = max_sq;
+  time += timestep;
+  for (Wall& w : walls) {
+    w.position += w.velocity * timestep;
+    w.moved_since_build += std::fabs(w.velocity * timestep);
   }
+}
+
+template <bool kIntegrate>
+void World::step_body() {
+  // Called by every thread of the step's parallel region (or once, serially). Two
+  // synchronisations: the end of the contact loops and the end of the region.
+  if (control.record_cracks) {
+    flat_joint_forces<true>();
+  } else {
+    flat_joint_forces<false>();
+  }
+  linear_forces();  // its implicit barrier also closes the nowait flat-joint loop
+  gather_and_integrate<kIntegrate>();
+}
+
+template <bool kIntegrate>
+void World::run_step_body() {
+  const int threads = control.threads;
+  if (int(scratch_.size()) != threads) scratch_.resize(threads);
+  wall_forces();  // serial and cheap; depends on positions only
+  if (threads > 1) {
+#pragma omp parallel num_threads(threads)
+    step_body<kIntegrate>();
+  } else {
+    step_body<kIntegrate>();
+  }
+  finish_contacts();
+  finish_step(kIntegrate);
 }
 
 bool World::needs_rebuild() const {
@@ -346,13 +372,12 @@ void World::rebuild() {
     next.shear_force.push_back(history);
   }
   contacts = std::move(next);
+  spdlog::debug("neighbour list rebuilt at step {}: {} flat joints, {} linear pairs", step_count,
+                joints.size(), contacts.size());
 
   // CSR of incident slots per particle, in slot order (the fixed summation order).
   const std::size_t slots = joints.size() + contacts.size();
-  slot_fx_.assign(slots, 0.0);
-  slot_fy_.assign(slots, 0.0);
-  slot_m1_.assign(slots, 0.0);
-  slot_m2_.assign(slots, 0.0);
+  slots_.assign(slots, Slot{0.0, 0.0, 0.0, 0.0});
   incident_offset_.assign(n + 1, 0);
   wall_fx_.assign(n, 0.0);
   wall_fy_.assign(n, 0.0);
@@ -453,18 +478,16 @@ bool World::prepare() {
     if (built_ && !healthy()) return false;
     rebuild();
   }
-  compute_contact_forces();
-  wall_forces();
   return true;
 }
 
 void World::compute_loads() {
-  if (prepare()) gather_and_integrate<false>();
+  if (prepare()) run_step_body<false>();
 }
 
 void World::step() {
   if (!prepare()) return;
-  gather_and_integrate<true>();
+  run_step_body<true>();
   ++step_count;
 }
 
@@ -512,7 +535,7 @@ double World::mechanical_ratio() const {
   const Particles& p = particles;
   double unbalanced = 0.0, applied = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) unbalanced += std::hypot(p.fx[i], p.fy[i]);
-  for (std::size_t s = 0; s < slot_fx_.size(); ++s) applied += std::hypot(slot_fx_[s], slot_fy_[s]);
+  for (const Slot& s : slots_) applied += std::hypot(s.fx, s.fy);
   for (const Wall& w : walls) applied += w.force;
   return applied > 0.0 ? unbalanced / applied : 0.0;
 }

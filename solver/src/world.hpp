@@ -124,12 +124,10 @@ class World {
 
   // Contact forces, gather and walls for the current configuration (a step without integration).
   void compute_loads();
-  // Forces on one bond/contact as computed by the batch loop (for tests).
-  void compute_contact_forces();
-  double slot_fx(std::size_t slot) const { return slot_fx_[slot]; }
-  double slot_fy(std::size_t slot) const { return slot_fy_[slot]; }
-  double slot_moment_first(std::size_t slot) const { return slot_m1_[slot]; }
-  double slot_moment_second(std::size_t slot) const { return slot_m2_[slot]; }
+  double slot_fx(std::size_t slot) const { return slots_[slot].fx; }
+  double slot_fy(std::size_t slot) const { return slots_[slot].fy; }
+  double slot_moment_first(std::size_t slot) const { return slots_[slot].moment_first; }
+  double slot_moment_second(std::size_t slot) const { return slots_[slot].moment_second; }
   // Normal force (tension +) of bond k in its current state, and its moment on piece 2.
   double bond_normal_force(std::size_t k) const;
   double bond_moment(std::size_t k) const;
@@ -139,12 +137,31 @@ class World {
   void flat_joint_forces();
   void linear_forces();
   void wall_forces();
-  bool prepare();  // rebuild if needed, contact and wall forces; false on blow-up
+  void finish_contacts();
+  void finish_step(bool integrated);
+  bool prepare();  // rebuild if needed; false on blow-up
   template <bool kIntegrate>
   void gather_and_integrate();
+  template <bool kIntegrate>
+  void step_body();
+  template <bool kIntegrate>
+  void run_step_body();
+
+  // Per-thread results of the parallel passes, merged serially in thread order.
+  struct alignas(64) ThreadScratch {
+    long tensile_breaks = 0, shear_breaks = 0;
+    double max_disp_sq = 0.0;
+    std::vector<CrackEvent> cracks;
+  };
+  std::vector<ThreadScratch> scratch_{1};
   bool needs_rebuild() const;
 
-  std::vector<double> slot_fx_, slot_fy_, slot_m1_, slot_m2_;
+  // One force slot per contact (flat joints first, then linear pairs): the force on the second
+  // particle (the first gets its negative) and the moment on each; one cache line half each.
+  struct Slot {
+    double fx, fy, moment_first, moment_second;
+  };
+  std::vector<Slot> slots_;
   std::vector<double> wall_fx_, wall_fy_;  // wall loads on particles, zero outside near-lists
   std::vector<std::int32_t> incident_offset_, incident_;  // CSR: slot*2 + (particle is second)
   double max_disp_sq_ = 0.0;
