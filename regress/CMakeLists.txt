@@ -1,3 +1,11 @@
 # Fitting (Ceres) and inversion (NLopt) of micro-macro relations; closed-form rock models.
-add_library(rockcal_regress INTERFACE)
-target_include_directories(rockcal_regress INTERFACE include)
+find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
+add_library(rockcal_regress
+  src/fit.cpp
+  src/inversion.cpp
+  src/strength_criteria.cpp
+  src/dynamic_strength.cpp
+  src/damage_model.cpp)
+target_include_directories(rockcal_regress PUBLIC include)
+target_link_libraries(rockcal_regress PUBLIC Ceres::ceres NLopt::nlopt)

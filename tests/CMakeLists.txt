@@ -18,3 +18,7 @@ add_executable(cli_tests scene_file_test.cpp)
 target_link_libraries(cli_tests PRIVATE rockcal_cli_lib GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE ROCKCAL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(regress_tests rock_models_test.cpp fit_test.cpp inversion_test.cpp)
+target_link_libraries(regress_tests PRIVATE rockcal_regress GTest::gtest_main)
+gtest_discover_tests(regress_tests DISCOVERY_TIMEOUT 60)

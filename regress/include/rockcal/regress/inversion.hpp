@@ -1,0 +1,61 @@
+// Inversion of fitted micro-macro relations with NLopt: target macro properties -> flat-joint
+// micro-parameters (k*, E*, t, c) for a fixed phi_b, and the thesis' sequential four-step
+// procedure (k* from nu, E* from E, t from TS, c from UCS) as a special case.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace rockcal::regress {
+
+struct Relation {
+  std::string model;
+  std::vector<double> coefficients;
+};
+
+// nu = f(k*), E/E* = f(k*), TS/t = f(k*), UCS/c = f(k*, tan phi_b, E*/c, t/c); thesis units
+// inside the relations: E* in GPa, c and t in MPa.
+struct Relations {
+  Relation poisson, modulus, tensile, ucs;
+  std::string source;
+};
+
+// The thesis' paper coefficients (eq. 3.15, 3.17, 3.19, 3.20), as shipped in data/.
+Relations paper_relations();
+
+struct MacroProperties {
+  double ucs_MPa = 0, ts_MPa = 0, E_GPa = 0, nu = 0;
+};
+struct MicroParameters {
+  double k_star = 0, E_star_GPa = 0, t_MPa = 0, c_MPa = 0;
+};
+struct MicroBounds {
+  double k_star_min = 1.0, k_star_max = 20.0;
+  double E_star_min = 0.01, E_star_max = 1000.0;  // GPa
+  double t_min = 1e-3, t_max = 2000.0;            // MPa
+  double c_min = 1e-3, c_max = 5000.0;            // MPa
+};
+
+MacroProperties predict(const Relations& r, const MicroParameters& micro,
+                        double friction_angle_deg);
+
+struct InversionResult {
+  MicroParameters micro;
+  MacroProperties predicted;
+  std::array<double, 4> relative_error{};  // (pred - target)/target for UCS, TS, E, nu
+  bool reachable = true;  // false: target outside what the relations reach within the bounds
+  std::string status;     // "ok" or "out_of_range"
+  std::string message;
+  std::string method;
+  int evaluations = 0;
+};
+
+InversionResult invert_sequential(const Relations& r, const MacroProperties& target,
+                                  double friction_angle_deg, const MicroBounds& bounds = {});
+// Minimises the sum of squared relative errors over (ln k*, ln E*, ln t, ln c) within the bounds
+// (NLopt BOBYQA), started from the sequential solution.
+InversionResult invert_nlopt(const Relations& r, const MacroProperties& target,
+                             double friction_angle_deg, const MicroBounds& bounds = {});
+
+}  // namespace rockcal::regress
