@@ -1,3 +1,5 @@
 # The SQLite run store.
-add_library(rockcal_db INTERFACE)
-target_include_directories(rockcal_db INTERFACE include)
+find_package(SQLite3 REQUIRED)
+add_library(rockcal_db src/run_store.cpp)
+target_include_directories(rockcal_db PUBLIC include)
+target_link_libraries(rockcal_db PUBLIC SQLite::SQLite3)

@@ -22,3 +22,7 @@ gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
 add_executable(regress_tests rock_models_test.cpp fit_test.cpp inversion_test.cpp)
 target_link_libraries(regress_tests PRIVATE rockcal_regress GTest::gtest_main)
 gtest_discover_tests(regress_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(db_tests run_store_test.cpp)
+target_link_libraries(db_tests PRIVATE rockcal_db GTest::gtest_main)
+gtest_discover_tests(db_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,102 @@
+// The run store: one SQLite file (WAL, busy timeout, foreign keys, versioned schema with
+// migrations applied on open). Every run is stored whole or not at all under a content key, so a
+// run already computed is reused, never recomputed. One RunStore per thread; many processes may
+// share the file.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+struct sqlite3;
+
+namespace rockcal::db {
+
+struct StoreError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Curve {
+  std::string name;
+  std::vector<std::string> columns;
+  std::vector<double> values;  // row-major, columns.size() per row
+};
+
+struct RunRecord {
+  std::string key;     // content hash of inputs + seed + code version
+  std::string kind;    // ucs, tension, ...
+  std::string inputs;  // canonical inputs (scene TOML)
+  std::uint64_t seed = 0;
+  std::string code_version;
+  std::string host;
+  std::string status;  // completed, strain_limit, unstable, ...
+  double wall_seconds = 0.0;
+  long steps = 0;
+  std::string created_at;                 // set by the store
+  std::map<std::string, double> results;  // scalar outputs (UCS_MPa, E_GPa, ...)
+  std::vector<Curve> curves;
+};
+
+struct RegressionRecord {
+  long id = 0;
+  std::string model, dataset;
+  std::vector<double> coefficients, standard_errors;
+  double r2 = 0.0, aarep = 0.0;
+  int observations = 0;
+};
+
+struct CalibrationRecord {
+  long id = 0;
+  std::string target_json, proposal_json, verification_json, history_json;
+};
+
+// Content key: FNV-1a 64 of the parts, as 16 hex digits.
+std::string run_key(const std::string& inputs, std::uint64_t seed, const std::string& code_version);
+
+class RunStore {
+ public:
+  static constexpr int kSchemaVersion = 1;
+  // $ROCKCAL_DB if set, else rockcal.db in the working directory.
+  static std::string default_path();
+
+  // Opens (creating if absent) and migrates. A file that is not a rockcal database, or one with a
+  // newer schema, is refused with StoreError and left untouched.
+  explicit RunStore(const std::string& path);
+  ~RunStore();
+  RunStore(const RunStore&) = delete;
+  RunStore& operator=(const RunStore&) = delete;
+
+  const std::string& path() const { return path_; }
+  int schema_version() const;
+  long run_count() const;
+
+  std::optional<RunRecord> find(const std::string& key) const;
+  // Stores the run with its results and curves in one transaction; false if the key is already
+  // stored (the stored run is kept). Throws StoreError (and stores nothing) on failure.
+  bool insert(const RunRecord& run);
+  // The stored run for key, or compute(), stored and returned. reused tells which.
+  RunRecord fetch_or_run(const std::string& key, const std::function<RunRecord()>& compute,
+                         bool* reused = nullptr);
+
+  long create_study(const std::string& name, const std::string& spec);  // existing id if present
+  void add_to_study(long study_id, const std::string& run_key);
+  std::vector<std::string> study_runs(long study_id) const;
+
+  long save_regression(const RegressionRecord& r);
+  std::vector<RegressionRecord> regressions(const std::string& model = "") const;
+  long save_calibration(const CalibrationRecord& c);
+
+ private:
+  void exec(const char* sql);
+  void migrate();
+  template <class F>
+  auto transaction(F&& body) -> decltype(body());
+  sqlite3* db_ = nullptr;
+  std::string path_;
+};
+
+}  // namespace rockcal::db

@@ -1,0 +1,230 @@
+// The SQLite run store: round trip, reuse by key, all-or-nothing writes, concurrency across
+// threads and processes, and refusal of files that are not rockcal stores.
+#include "rockcal/db/run_store.hpp"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+namespace rockcal::db {
+namespace {
+
+std::string temp_db(const std::string& tag) {
+  const std::string path =
+      ::testing::TempDir() + "rockcal_" + tag + "_" + std::to_string(::getpid()) + ".db";
+  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(path + ext);
+  return path;
+}
+
+// Built with snprintf: GCC 12 warns falsely (-Wrestrict) on chained std::string operator+.
+std::string label(const char* prefix, int a, int b) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s%d_%d", prefix, a, b);
+  return buf;
+}
+
+RunRecord sample(const std::string& key) {
+  RunRecord r;
+  r.key = key;
+  r.kind = "ucs";
+  r.inputs = "[specimen]\nseed = 1\n";
+  r.seed = 1;
+  r.code_version = "test";
+  r.host = "here";
+  r.status = "completed";
+  r.wall_seconds = 1.5;
+  r.steps = 1234;
+  r.results = {{"UCS_MPa", 50.2}, {"E_GPa", 11.0}, {"nu", 0.2}};
+  r.curves = {{"stress_strain", {"strain", "stress"}, {0.0, 0.0, 0.001, 10.0, 0.002, 19.5}}};
+  return r;
+}
+
+std::string sql_text(const std::string& path, const char* sql) {
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db, sql, -1, &st, nullptr);
+  std::string out;
+  if (sqlite3_step(st) == SQLITE_ROW)
+    out = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return out;
+}
+
+TEST(RunStore, FreshFileGetsSchemaInWalMode) {
+  const std::string path = temp_db("fresh");
+  RunStore store(path);
+  EXPECT_EQ(store.schema_version(), RunStore::kSchemaVersion);
+  EXPECT_EQ(store.run_count(), 0);
+  EXPECT_EQ(sql_text(path, "PRAGMA journal_mode"), "wal");
+}
+
+TEST(RunStore, RoundTripOfRunResultsAndCurves) {
+  const std::string path = temp_db("roundtrip");
+  RunStore store(path);
+  const std::string key = run_key("inputs", 1, "v1");
+  EXPECT_EQ(key.size(), 16u);
+  EXPECT_NE(key, run_key("inputs", 2, "v1"));
+  EXPECT_NE(key, run_key("inputs", 1, "v2"));
+  ASSERT_TRUE(store.insert(sample(key)));
+  EXPECT_FALSE(store.insert(sample(key)));  // kept, not overwritten
+  const auto r = store.find(key);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->steps, 1234);
+  EXPECT_DOUBLE_EQ(r->results.at("UCS_MPa"), 50.2);
+  ASSERT_EQ(r->curves.size(), 1u);
+  EXPECT_EQ(r->curves[0].columns, (std::vector<std::string>{"strain", "stress"}));
+  EXPECT_EQ(r->curves[0].values, sample(key).curves[0].values);
+  EXPECT_FALSE(r->created_at.empty());
+}
+
+TEST(RunStore, StoredRunIsReusedNotRecomputed) {
+  const std::string path = temp_db("reuse");
+  RunStore store(path);
+  int computed = 0;
+  auto compute = [&] {
+    ++computed;
+    return sample("");
+  };
+  bool reused = true;
+  store.fetch_or_run("k1", compute, &reused);
+  EXPECT_FALSE(reused);
+  const RunRecord again = store.fetch_or_run("k1", compute, &reused);
+  EXPECT_TRUE(reused);
+  EXPECT_EQ(computed, 1);
+  EXPECT_DOUBLE_EQ(again.results.at("nu"), 0.2);
+  RunStore other(path);  // and across connections
+  other.fetch_or_run("k1", compute, &reused);
+  EXPECT_TRUE(reused);
+  EXPECT_EQ(computed, 1);
+}
+
+TEST(RunStore, FailedWriteLeavesNoPartialRows) {
+  const std::string path = temp_db("partial");
+  RunStore store(path);
+  RunRecord bad = sample("broken");
+  bad.curves[0].values.push_back(1.0);  // 7 values for 2 columns: fails after the runs row
+  EXPECT_THROW(store.insert(bad), StoreError);
+  EXPECT_FALSE(store.find("broken").has_value());
+  EXPECT_EQ(store.run_count(), 0);
+  EXPECT_EQ(sql_text(path, "SELECT count(*) FROM results"), "0");
+}
+
+TEST(RunStore, ConcurrentThreadsLoseNothing) {
+  const std::string path = temp_db("threads");
+  { RunStore init(path); }
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      RunStore store(path);  // one connection per thread
+      for (int i = 0; i < 25; ++i) store.insert(sample(label("t", t, i)));
+    });
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(RunStore(path).run_count(), 100);
+}
+
+TEST(RunStore, ConcurrentProcessesLoseNothing) {
+  const std::string path = temp_db("processes");
+  { RunStore init(path); }
+  std::vector<pid_t> children;
+  for (int p = 0; p < 3; ++p) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      int rc = 0;
+      try {
+        RunStore store(path);
+        for (int i = 0; i < 20; ++i) store.insert(sample(label("p", p, i)));
+      } catch (...) {
+        rc = 1;
+      }
+      _exit(rc);
+    }
+    children.push_back(pid);
+  }
+  {
+    RunStore store(path);
+    for (int i = 0; i < 20; ++i) store.insert(sample(label("parent", 0, i)));
+  }
+  for (pid_t c : children) {
+    int status = 0;
+    waitpid(c, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
+  EXPECT_EQ(RunStore(path).run_count(), 80);
+}
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+TEST(RunStore, RefusesFilesThatAreNotRockcalStoresAndChangesNothing) {
+  const std::string text = temp_db("text");
+  std::ofstream(text) << "this is not a database, just a file someone pointed us at\n";
+  const std::string before = bytes_of(text);
+  try {
+    RunStore s(text);
+    FAIL() << "opened a text file";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a rockcal run store"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(bytes_of(text), before);
+
+  const std::string foreign = temp_db("foreign");
+  sqlite3* db = nullptr;
+  sqlite3_open(foreign.c_str(), &db);
+  sqlite3_exec(db, "CREATE TABLE invoices (id INTEGER)", nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  const std::string foreign_before = bytes_of(foreign);
+  EXPECT_THROW(RunStore s(foreign), StoreError);
+  EXPECT_EQ(bytes_of(foreign), foreign_before);
+}
+
+TEST(RunStore, RefusesANewerSchema) {
+  const std::string path = temp_db("newer");
+  { RunStore s(path); }
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  sqlite3_exec(db, "PRAGMA user_version=99", nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  try {
+    RunStore s(path);
+    FAIL() << "opened a newer schema";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("newer"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(sql_text(path, "PRAGMA user_version"), "99");
+}
+
+TEST(RunStore, StudiesRegressionsAndCalibrations) {
+  const std::string path = temp_db("studies");
+  RunStore store(path);
+  store.insert(sample("a"));
+  store.insert(sample("b"));
+  const long id = store.create_study("wd-convergence", "{\"w/d\": [5, 10]}");
+  EXPECT_EQ(store.create_study("wd-convergence", "{}"), id);  // resumable: same study
+  store.add_to_study(id, "b");
+  store.add_to_study(id, "a");
+  store.add_to_study(id, "a");
+  EXPECT_EQ(store.study_runs(id), (std::vector<std::string>{"a", "b"}));
+  RegressionRecord reg{0,     "log_linear", "nu vs k*", {0.155, 0.053}, {0.002, 0.001},
+                       0.995, 0.01,         40};
+  store.save_regression(reg);
+  const auto regs = store.regressions("log_linear");
+  ASSERT_EQ(regs.size(), 1u);
+  EXPECT_DOUBLE_EQ(regs[0].coefficients[0], 0.155);
+  EXPECT_DOUBLE_EQ(regs[0].standard_errors[1], 0.001);
+  EXPECT_GT(store.save_calibration({0, "{}", "{}", "{}", "[]"}), 0);
+}
+
+}  // namespace
+}  // namespace rockcal::db
