@@ -1,8 +1,9 @@
 # The rockcal executable: the only module that knows CLI11 and the TOML scene format.
 find_package(nlohmann_json REQUIRED)
-add_library(rockcal_cli_lib STATIC scene_file.cpp run_command.cpp bench_command.cpp)
+add_library(rockcal_cli_lib STATIC scene_file.cpp regress_files.cpp plot.cpp run_command.cpp
+            bench_command.cpp model_commands.cpp fit_commands.cpp)
 target_include_directories(rockcal_cli_lib PUBLIC .)
-target_link_libraries(rockcal_cli_lib PUBLIC rockcal_calibrate rockcal_solver CLI11::CLI11
+target_link_libraries(rockcal_cli_lib PUBLIC rockcal_calibrate rockcal_solver rockcal_regress rockcal_db CLI11::CLI11
                       PkgConfig::TOMLPP spdlog::spdlog nlohmann_json::nlohmann_json)
 target_compile_definitions(rockcal_cli_lib PRIVATE ROCKCAL_VERSION="${PROJECT_VERSION}-${ROCKCAL_GIT}")
 add_executable(rockcal main.cpp)

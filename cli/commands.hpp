@@ -7,5 +7,7 @@ namespace rockcal::cli {
 
 void add_run_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_model_commands(CLI::App& app);  // jaeger, damage, dynamic
+void add_fit_commands(CLI::App& app);    // fit, invert
 
 }  // namespace rockcal::cli

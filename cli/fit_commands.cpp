@@ -1,0 +1,296 @@
+// `rockcal fit` (a CSV or a stored study) and `rockcal invert` (targets -> micro-parameters).
+#include <spdlog/fmt/fmt.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.hpp"
+#include "plot.hpp"
+#include "regress_files.hpp"
+#include "rockcal/db/run_store.hpp"
+#include "rockcal/regress/fit.hpp"
+#include "rockcal/regress/inversion.hpp"
+#include "scene_file.hpp"
+
+namespace rockcal::cli {
+namespace {
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, sep);) {
+    while (!item.empty() && (item.back() == '\r' || item.back() == ' ')) item.pop_back();
+    while (!item.empty() && item.front() == ' ') item.erase(item.begin());
+    out.push_back(item);
+  }
+  return out;
+}
+
+// Columns of a CSV file with a header row, by name.
+std::vector<std::vector<double>> read_columns(const std::string& path,
+                                              const std::vector<std::string>& names) {
+  std::ifstream f(path);
+  if (!f) throw InputError(path + ": cannot read");
+  std::string line;
+  if (!std::getline(f, line)) throw InputError(path + ": empty file");
+  const auto header = split(line, ',');
+  std::vector<int> index;
+  for (const auto& n : names) {
+    auto it = std::find(header.begin(), header.end(), n);
+    if (it == header.end())
+      throw InputError(path + ": no column \"" + n + "\" (header: " + line + ")");
+    index.push_back(int(it - header.begin()));
+  }
+  std::vector<std::vector<double>> cols(names.size());
+  int row = 1;
+  while (std::getline(f, line)) {
+    ++row;
+    if (line.empty()) continue;
+    const auto cells = split(line, ',');
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      double v;
+      try {
+        v = std::stod(cells.at(index[c]));
+      } catch (...) {
+        throw InputError(fmt::format("{}:{}: column {} is not a number", path, row, names[c]));
+      }
+      if (!std::isfinite(v))
+        throw InputError(fmt::format("{}:{}: column {} is not finite", path, row, names[c]));
+      cols[c].push_back(v);
+    }
+  }
+  return cols;
+}
+
+struct FitArgs {
+  std::string model = "log_linear", csv, study, db, dataset, loss = "none";
+  std::vector<std::string> x;
+  std::string y;
+  double loss_scale = 1.0;
+  std::string out = "out";
+  bool json = false;
+};
+
+void run_fit(const FitArgs& a) {
+  const regress::ModelInfo& info = [&]() -> const regress::ModelInfo& {
+    try {
+      return regress::model_info(a.model);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("--model: ") + e.what());
+    }
+  }();
+  const std::vector<std::string> xs = a.x.empty() ? info.variables : a.x;
+  if (xs.size() != info.variables.size())
+    throw InputError(fmt::format("--x: model {} needs {} variable column(s) ({})", a.model,
+                                 info.variables.size(), fmt::join(info.variables, ", ")));
+  if (a.y.empty()) throw InputError("--y: name the column to fit");
+  std::vector<std::string> names = xs;
+  names.push_back(a.y);
+  std::vector<std::vector<double>> cols(names.size());
+  std::string dataset = a.dataset;
+  if (!a.csv.empty()) {
+    cols = read_columns(a.csv, names);
+    if (dataset.empty()) dataset = a.csv;
+  } else if (!a.study.empty()) {
+    db::RunStore store(a.db.empty() ? db::RunStore::default_path() : a.db);
+    const long id = store.create_study(a.study, "{}");
+    for (const std::string& key : store.study_runs(id)) {
+      const auto run = store.find(key);
+      bool complete = true;
+      for (const auto& n : names) complete &= run->results.count(n) > 0;
+      if (!complete) continue;
+      for (std::size_t c = 0; c < names.size(); ++c) cols[c].push_back(run->results.at(names[c]));
+    }
+    if (dataset.empty()) dataset = "study " + a.study;
+  } else {
+    throw InputError("give --csv FILE or --study NAME");
+  }
+  regress::FitData data;
+  for (std::size_t i = 0; i < cols.back().size(); ++i) {
+    std::vector<double> row;
+    for (std::size_t c = 0; c + 1 < names.size(); ++c) row.push_back(cols[c][i]);
+    data.x.push_back(row);
+    data.y.push_back(cols.back()[i]);
+  }
+  regress::FitOptions fo;
+  fo.loss = a.loss;
+  fo.loss_scale = a.loss_scale;
+  regress::FitResult r;
+  try {
+    r = regress::fit(a.model, data, fo);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("fit: ") + e.what());
+  }
+  std::filesystem::create_directories(a.out);
+  std::ofstream res(a.out + "/fit_residuals.csv");
+  res << "observed,predicted,residual\n";
+  for (std::size_t i = 0; i < data.y.size(); ++i)
+    res << data.y[i] << ',' << r.predicted[i] << ',' << r.residuals[i] << '\n';
+  Series obs{"observations", data.y, r.predicted, true};
+  double lo = *std::min_element(data.y.begin(), data.y.end());
+  double hi = *std::max_element(data.y.begin(), data.y.end());
+  Series line{"1:1", {lo, hi}, {lo, hi}};
+  write_svg_plot(
+      a.out + "/fit.svg", {line, obs},
+      {"Fit " + a.model + ": predicted vs observed " + a.y, "observed " + a.y, "predicted", false});
+  if (!a.db.empty() || !a.study.empty()) {
+    db::RunStore store(a.db.empty() ? db::RunStore::default_path() : a.db);
+    store.save_regression(
+        {0, a.model, dataset, r.coefficients, r.standard_errors, r.r2, r.aarep, r.observations});
+  }
+  if (a.json) {
+    nlohmann::json j{{"model", a.model},   {"formula", info.formula},
+                     {"dataset", dataset}, {"observations", r.observations},
+                     {"R2", r.r2},         {"AAREP", r.aarep},
+                     {"rmse", r.rmse},     {"converged", r.converged}};
+    for (std::size_t k = 0; k < r.coefficients.size(); ++k)
+      j["coefficients"][info.coefficients[k]] = {{"value", r.coefficients[k]},
+                                                 {"standard_error", r.standard_errors[k]}};
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::cout << fmt::format("{}: {}   ({} observations from {})\n", a.model, info.formula,
+                           r.observations, dataset);
+  for (std::size_t k = 0; k < r.coefficients.size(); ++k)
+    std::cout << fmt::format("  {:>3} = {:12.6g}  +- {:.3g}\n", info.coefficients[k],
+                             r.coefficients[k], r.standard_errors[k]);
+  std::cout << fmt::format("  R^2 = {:.4f}   AAREP = {:.2f} %   rmse = {:.4g}   [{}]\n", r.r2,
+                           100 * r.aarep, r.rmse, r.converged ? "converged" : "NOT converged");
+  std::cout << "  wrote " << a.out << "/fit_residuals.csv and fit.svg\n";
+}
+
+struct InvertArgs {
+  std::string rock, coefficients, method = "nlopt";
+  std::vector<std::string> targets;
+  double phi_b = -1.0;
+  bool json = false;
+};
+
+void run_invert(const InvertArgs& a) {
+  RockTargets rock;
+  bool have_target = false;
+  if (!a.rock.empty()) {
+    rock = read_rock(a.rock);
+    have_target = true;
+  }
+  for (const std::string& t : a.targets) {
+    const auto kv = split(t, '=');
+    if (kv.size() != 2) throw InputError("--targets: expected name=value, got \"" + t + "\"");
+    double v;
+    try {
+      v = std::stod(kv[1]);
+    } catch (...) {
+      throw InputError("--targets: " + kv[0] + " is not a number");
+    }
+    if (!std::isfinite(v) || v <= 0)
+      throw InputError("--targets: " + kv[0] + " must be a positive finite number");
+    if (kv[0] == "ucs")
+      rock.target.ucs_MPa = v;
+    else if (kv[0] == "ts")
+      rock.target.ts_MPa = v;
+    else if (kv[0] == "E")
+      rock.target.E_GPa = v;
+    else if (kv[0] == "nu")
+      rock.target.nu = v;
+    else
+      throw InputError("--targets: unknown property \"" + kv[0] +
+                       "\" (ucs [MPa], ts [MPa], E [GPa], nu)");
+    have_target = true;
+  }
+  if (!have_target) throw InputError("give --rock FILE or --targets ucs=..,ts=..,E=..,nu=..");
+  const auto& t = rock.target;
+  if (!(t.ucs_MPa > 0 && t.ts_MPa > 0 && t.E_GPa > 0 && t.nu > 0))
+    throw InputError("all four targets (ucs, ts, E, nu) are needed");
+  if (t.nu >= 1.0) throw InputError("--targets: nu must be in (0, 1) (2D Poisson ratio)");
+  const double phi = a.phi_b >= 0 ? a.phi_b : rock.friction_angle_deg;
+  if (!(phi >= 0 && phi < 90)) throw InputError("--phi-b must be in [0, 90) deg");
+  const regress::Relations rel =
+      a.coefficients.empty() ? regress::paper_relations() : read_relations(a.coefficients);
+  const regress::InversionResult r = a.method == "sequential"
+                                         ? regress::invert_sequential(rel, t, phi)
+                                         : regress::invert_nlopt(rel, t, phi);
+  if (a.json) {
+    nlohmann::json j{{"rock", rock.name},
+                     {"method", r.method},
+                     {"relations", rel.source},
+                     {"status", r.status},
+                     {"phi_b_deg", phi},
+                     {"k_star", r.micro.k_star},
+                     {"E_star_GPa", r.micro.E_star_GPa},
+                     {"t_MPa", r.micro.t_MPa},
+                     {"c_MPa", r.micro.c_MPa},
+                     {"predicted",
+                      {{"UCS_MPa", r.predicted.ucs_MPa},
+                       {"TS_MPa", r.predicted.ts_MPa},
+                       {"E_GPa", r.predicted.E_GPa},
+                       {"nu", r.predicted.nu}}},
+                     {"relative_error",
+                      {{"UCS", r.relative_error[0]},
+                       {"TS", r.relative_error[1]},
+                       {"E", r.relative_error[2]},
+                       {"nu", r.relative_error[3]}}}};
+    if (!r.message.empty()) j["message"] = r.message;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << fmt::format("{} ({}; relations: {}; phi_b = {:g} deg)\n",
+                             rock.name.empty() ? "targets" : rock.name, r.method, rel.source, phi);
+    std::cout << fmt::format(
+        "  k* = {:.4f}   E* = {:.3f} GPa   t = {:.3f} MPa   c = {:.3f} MPa   [{}]\n",
+        r.micro.k_star, r.micro.E_star_GPa, r.micro.t_MPa, r.micro.c_MPa, r.status);
+    std::cout << fmt::format(
+        "  predicted UCS {:.2f} MPa ({:+.2f} %), TS {:.3f} MPa ({:+.2f} %), E {:.2f} GPa "
+        "({:+.2f} %), nu {:.3f} ({:+.2f} %)\n",
+        r.predicted.ucs_MPa, 100 * r.relative_error[0], r.predicted.ts_MPa,
+        100 * r.relative_error[1], r.predicted.E_GPa, 100 * r.relative_error[2], r.predicted.nu,
+        100 * r.relative_error[3]);
+    if (!r.message.empty()) std::cout << "  " << r.message << "\n";
+  }
+  if (!r.reachable) throw CLI::RuntimeError(4);
+}
+
+}  // namespace
+
+void add_fit_commands(CLI::App& app) {
+  {
+    auto a = std::make_shared<FitArgs>();
+    CLI::App* c =
+        app.add_subcommand("fit", "Fit a micro-macro relation (Ceres) to a CSV or a stored study");
+    c->add_option("--model", a->model, "log_linear, thesis_ucs, thesis_ucs_interaction, dif_power");
+    c->add_option("--csv", a->csv, "CSV file with a header row")->check(CLI::ExistingFile);
+    c->add_option("--study", a->study, "stored study whose runs' results are the data");
+    c->add_option("--db", a->db, "run store (default $ROCKCAL_DB or rockcal.db); stores the fit");
+    c->add_option("--dataset", a->dataset, "name recorded with the stored fit");
+    c->add_option("--x", a->x, "variable column(s), in the model's order")->delimiter(',');
+    c->add_option("--y", a->y, "observed column");
+    c->add_option("--loss", a->loss, "none, huber or cauchy")
+        ->check(CLI::IsMember({"none", "huber", "cauchy"}));
+    c->add_option("--loss-scale", a->loss_scale, "robust loss scale, in units of y");
+    c->add_option("--out", a->out, "directory for residual CSV and SVG");
+    c->add_flag("--json", a->json, "print the result as JSON");
+    c->callback([a] { run_fit(*a); });
+  }
+  {
+    auto a = std::make_shared<InvertArgs>();
+    CLI::App* c =
+        app.add_subcommand("invert", "Micro-parameters (k*, E*, t, c) for target UCS, TS, E, nu");
+    c->add_option("--rock", a->rock, "rock TOML (data/rocks/*.toml)")->check(CLI::ExistingFile);
+    c->add_option("--targets", a->targets, "ucs=MPa,ts=MPa,E=GPa,nu=- (override the rock file)")
+        ->delimiter(',');
+    c->add_option("--coefficients", a->coefficients,
+                  "relations TOML (default: the paper coefficients)")
+        ->check(CLI::ExistingFile);
+    c->add_option("--phi-b", a->phi_b,
+                  "bond friction angle phi_b [deg] (default: rock file or 35)");
+    c->add_option("--method", a->method, "nlopt or sequential")
+        ->check(CLI::IsMember({"nlopt", "sequential"}));
+    c->add_flag("--json", a->json, "print the result as JSON");
+    c->callback([a] { run_invert(*a); });
+  }
+}
+
+}  // namespace rockcal::cli

@@ -1,0 +1,109 @@
+#include "regress_files.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "rockcal/regress/fit.hpp"
+#include "scene_file.hpp"
+
+namespace rockcal::cli {
+namespace {
+
+toml::table parse(const std::string& path) {
+  try {
+    return toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream m;
+    m << path << ":" << e.source().begin.line << ": " << e.description();
+    throw InputError(m.str());
+  }
+}
+
+void only_keys(const toml::table& t, const std::string& path, const std::string& where,
+               const std::set<std::string>& allowed) {
+  for (const auto& [k, v] : t) {
+    const std::string key(k.str());
+    if (!allowed.count(key)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw InputError(path + ": unknown key " + where + key + " (allowed: " + list + ")");
+    }
+  }
+}
+
+regress::Relation relation(const toml::table& root, const std::string& path,
+                           const std::string& name) {
+  const toml::table* t = root[name].as_table();
+  if (!t) throw InputError(path + ": missing table [" + name + "]");
+  only_keys(*t, path, name + ".", {"model", "coefficients"});
+  regress::Relation r;
+  auto model = (*t)["model"].value<std::string>();
+  if (!model) throw InputError(path + ": " + name + ".model must be a model name");
+  r.model = *model;
+  const regress::ModelInfo* info = nullptr;
+  try {
+    info = &regress::model_info(r.model);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path + ": " + name + ".model: " + e.what());
+  }
+  const toml::array* c = (*t)["coefficients"].as_array();
+  if (!c || c->size() != info->coefficients.size())
+    throw InputError(path + ": " + name + ".coefficients must be an array of " +
+                     std::to_string(info->coefficients.size()) + " numbers for model " + r.model);
+  for (const auto& v : *c) {
+    auto x = v.value<double>();
+    if (!x || !std::isfinite(*x))
+      throw InputError(path + ": " + name + ".coefficients must be finite numbers");
+    r.coefficients.push_back(*x);
+  }
+  return r;
+}
+
+double positive(const toml::table& t, const std::string& path, const std::string& key, double lo,
+                double hi) {
+  auto v = t[key].value<double>();
+  if (!v) throw InputError(path + ": missing or non-numeric rock." + key);
+  if (!std::isfinite(*v) || *v <= lo || *v >= hi) {
+    std::ostringstream m;
+    m << path << ": rock." << key << " = " << *v << " is outside the allowed range (" << lo << ", "
+      << hi << ")";
+    throw InputError(m.str());
+  }
+  return *v;
+}
+
+}  // namespace
+
+regress::Relations read_relations(const std::string& path) {
+  const toml::table root = parse(path);
+  only_keys(root, path, "", {"source", "poisson", "modulus", "tensile", "ucs"});
+  regress::Relations r;
+  r.poisson = relation(root, path, "poisson");
+  r.modulus = relation(root, path, "modulus");
+  r.tensile = relation(root, path, "tensile");
+  r.ucs = relation(root, path, "ucs");
+  r.source = root["source"].value_or(path);
+  return r;
+}
+
+RockTargets read_rock(const std::string& path) {
+  const toml::table root = parse(path);
+  only_keys(root, path, "", {"rock"});
+  const toml::table* t = root["rock"].as_table();
+  if (!t) throw InputError(path + ": missing table [rock]");
+  only_keys(*t, path, "rock.", {"name", "ucs_MPa", "ts_MPa", "E_GPa", "nu", "friction_angle_deg"});
+  RockTargets r;
+  r.name = (*t)["name"].value_or(path);
+  r.target.ucs_MPa = positive(*t, path, "ucs_MPa", 0.0, 1e4);
+  r.target.ts_MPa = positive(*t, path, "ts_MPa", 0.0, 1e3);
+  r.target.E_GPa = positive(*t, path, "E_GPa", 0.0, 1e3);
+  r.target.nu = positive(*t, path, "nu", 0.0, 1.0);  // 2D Poisson ratio
+  if ((*t)["friction_angle_deg"])
+    r.friction_angle_deg = positive(*t, path, "friction_angle_deg", 0.0, 90.0);
+  return r;
+}
+
+}  // namespace rockcal::cli

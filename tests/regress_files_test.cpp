@@ -1,0 +1,111 @@
+// The shipped coefficient and rock files: the paper coefficients file equals the built-in
+// relations, inverting the shipped rocks reproduces thesis Table 3.7, and bad files are refused.
+#include "regress_files.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "plot.hpp"
+#include "scene_file.hpp"
+
+namespace rockcal::cli {
+namespace {
+
+const std::string kData = ROCKCAL_DATA_DIR;
+
+std::string write_temp(const std::string& text) {
+  const std::string path = ::testing::TempDir() + "regress_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+                           ".toml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(RegressFiles, PaperCoefficientsFileEqualsBuiltIn) {
+  const regress::Relations file = read_relations(kData + "/coefficients/paper.toml");
+  const regress::Relations built = regress::paper_relations();
+  EXPECT_EQ(file.poisson.coefficients, built.poisson.coefficients);
+  EXPECT_EQ(file.modulus.coefficients, built.modulus.coefficients);
+  EXPECT_EQ(file.tensile.coefficients, built.tensile.coefficients);
+  EXPECT_EQ(file.ucs.coefficients, built.ucs.coefficients);
+  EXPECT_EQ(file.ucs.model, "thesis_ucs");
+}
+
+TEST(RegressFiles, ShippedRocksInvertToTable37) {
+  struct Row {
+    const char* file;
+    double k, E, t, c;
+  };
+  const Row rows[] = {{"avro_granite", 2.582, 73.774, 23.102, 84.530},
+                      {"sandstone", 3.610, 38.734, 20.509, 38.710},
+                      {"transjurane_sandstone", 4.919, 14.591, 5.184, 18.740},
+                      {"coal", 5.015, 21.662, 1.631, 11.010}};
+  const regress::Relations rel = read_relations(kData + "/coefficients/paper.toml");
+  for (const Row& row : rows) {
+    const RockTargets rock = read_rock(kData + "/rocks/" + row.file + ".toml");
+    EXPECT_DOUBLE_EQ(rock.friction_angle_deg, 35.0);
+    const auto r = regress::invert_nlopt(rel, rock.target, rock.friction_angle_deg);
+    EXPECT_EQ(r.status, "ok") << row.file;
+    EXPECT_NEAR(r.micro.k_star / row.k, 1.0, 0.005) << row.file;
+    EXPECT_NEAR(r.micro.E_star_GPa / row.E, 1.0, 0.005) << row.file;
+    EXPECT_NEAR(r.micro.t_MPa / row.t, 1.0, 0.005) << row.file;
+    EXPECT_NEAR(r.micro.c_MPa / row.c, 1.0, 0.005) << row.file;
+  }
+}
+
+std::string error_of(const std::string& text, bool rock) {
+  try {
+    if (rock) {
+      read_rock(write_temp(text));
+    } else {
+      read_relations(write_temp(text));
+    }
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RegressFiles, BadFilesNameKeyAndRange) {
+  EXPECT_NE(error_of("[rock]\nucs_MPa = 100\nts_MPa = 5\nE_GPa = 20\nnu = 1.5\n", true)
+                .find("rock.nu = 1.5 is outside the allowed range (0, 1)"),
+            std::string::npos);
+  EXPECT_NE(error_of("[rock]\nucs = 100\n", true).find("unknown key rock.ucs"), std::string::npos);
+  EXPECT_NE(error_of("[rock]\nts_MPa = 5\nE_GPa = 20\nnu = 0.2\n", true).find("rock.ucs_MPa"),
+            std::string::npos);
+  const std::string bad_count =
+      "[poisson]\nmodel = \"log_linear\"\ncoefficients = [1, 2, 3]\n"
+      "[modulus]\nmodel = \"log_linear\"\ncoefficients = [1, 2]\n"
+      "[tensile]\nmodel = \"log_linear\"\ncoefficients = [1, 2]\n"
+      "[ucs]\nmodel = \"thesis_ucs\"\ncoefficients = [1, 2, 3, 4, 5]\n";
+  EXPECT_NE(error_of(bad_count, false).find("poisson.coefficients must be an array of 2"),
+            std::string::npos);
+  EXPECT_NE(error_of("[poisson]\nmodel = \"cubic\"\n", false).find("unknown model"),
+            std::string::npos);
+  EXPECT_NE(error_of("[modulus]\nmodel = \"log_linear\"\ncoefficients = [1, 2]\n", false)
+                .find("missing table [poisson]"),
+            std::string::npos);
+}
+
+TEST(Plot, WritesOneElementPerSeries) {
+  const std::string path = ::testing::TempDir() + "plot_test.svg";
+  write_svg_plot(path, {{"a", {1, 2, 3}, {1, 4, 9}}, {"b", {1, 2, 3}, {2, 3, 4}, true}},
+                 {"title <x>", "x", "y", false});
+  std::ifstream f(path);
+  const std::string svg((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  std::size_t lines = 0, circles = 0;
+  for (std::size_t p = svg.find("<polyline"); p != std::string::npos;
+       p = svg.find("<polyline", p + 1))
+    ++lines;
+  for (std::size_t p = svg.find("<circle"); p != std::string::npos; p = svg.find("<circle", p + 1))
+    ++circles;
+  EXPECT_EQ(lines, 1u);
+  EXPECT_EQ(circles, 3u);
+  EXPECT_NE(svg.find("title &lt;x&gt;"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rockcal::cli
