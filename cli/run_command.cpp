@@ -8,8 +8,11 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands.hpp"
+#include "plot.hpp"
+#include "rockcal/db/run_store.hpp"
 #include "rockcal/solver/lab_test.hpp"
 #include "rockcal/solver/output.hpp"
 #include "rockcal/solver/specimen.hpp"
@@ -29,27 +32,82 @@ struct RunArgs {
   std::optional<double> width_over_d;
   std::optional<int> threads;
   std::optional<bool> record_cracks;
+  std::string db;
+  bool no_db = false;
 };
 
-nlohmann::json to_json(const solver::LabResult& r) {
-  nlohmann::json j;
-  j["status"] = solver::to_string(r.status);
-  if (!r.message.empty()) j["message"] = r.message;
-  if (r.kind == solver::LabTestKind::kUniaxialCompression) {
-    j["UCS_MPa"] = r.peak_stress / 1e6;
-    j["E_GPa"] = r.young_modulus / 1e9;
-    j["nu"] = r.poisson_ratio;
-  } else {
-    j["TS_MPa"] = r.peak_stress / 1e6;
+const char* kind_name(solver::LabTestKind k) {
+  return k == solver::LabTestKind::kUniaxialCompression ? "ucs" : "tension";
+}
+
+// The stored form of one lab test: scalar results, the curve, and what it ran on.
+db::RunRecord to_record(const solver::LabResult& r, const solver::Specimen& sp, const Scene& scene,
+                        const std::string& inputs) {
+  db::RunRecord rec;
+  rec.kind = kind_name(r.kind);
+  rec.inputs = inputs;
+  rec.seed = scene.specimen.seed;
+  rec.code_version = ROCKCAL_VERSION;
+  rec.status = solver::to_string(r.status);
+  rec.wall_seconds = r.wall_seconds + sp.report.wall_seconds;
+  rec.steps = r.steps;
+  auto& v = rec.results;
+  if (solver::usable(r.status)) {
+    if (r.kind == solver::LabTestKind::kUniaxialCompression) {
+      v["UCS_MPa"] = r.peak_stress / 1e6;
+      v["E_GPa"] = r.young_modulus / 1e9;
+      v["nu"] = r.poisson_ratio;
+    } else {
+      v["TS_MPa"] = r.peak_stress / 1e6;
+    }
+    v["peak_strain"] = r.peak_strain;
   }
-  j["peak_strain"] = r.peak_strain;
-  j["tensile_cracks"] = r.tensile_cracks;
-  j["shear_cracks"] = r.shear_cracks;
-  j["steps"] = r.steps;
-  j["timestep_s"] = r.timestep;
-  j["wall_seconds"] = r.wall_seconds;
-  j["particles"] = r.particle_count;
-  return j;
+  v["tensile_cracks"] = double(r.tensile_cracks);
+  v["shear_cracks"] = double(r.shear_cracks);
+  v["particles"] = double(sp.report.particle_count);
+  v["flat_joints"] = double(sp.report.bond_count);
+  v["porosity"] = sp.report.porosity;
+  v["coordination_number"] = sp.report.coordination_number;
+  v["timestep_s"] = r.timestep;
+  // Inputs as columns too, so stored runs can be fitted directly (rockcal fit --study).
+  v["k_star"] = scene.flat_joint.stiffness_ratio;
+  v["E_star_GPa"] = scene.flat_joint.E_star / 1e9;
+  v["t_MPa"] = scene.flat_joint.tensile_strength / 1e6;
+  v["c_MPa"] = scene.flat_joint.cohesion / 1e6;
+  v["phi_b_deg"] = scene.flat_joint.friction_angle * 180.0 / 3.141592653589793;
+  v["width_over_d"] = scene.specimen.width_over_d;
+  db::Curve c{"stress_strain", {"step", "axial_strain", "axial_stress_MPa", "lateral_strain"}, {}};
+  for (const auto& p : r.curve)
+    c.values.insert(c.values.end(),
+                    {double(p.step), p.axial_strain, p.axial_stress / 1e6, p.lateral_strain});
+  rec.curves.push_back(std::move(c));
+  if (!r.message.empty()) rec.status += ": " + r.message;
+  return rec;
+}
+
+void write_curve(const db::RunRecord& rec, const std::string& stem) {
+  for (const db::Curve& c : rec.curves) {
+    if (c.name != "stress_strain" || c.columns.size() != 4) continue;
+    std::ofstream csv(stem + "_curve.csv");
+    csv.precision(10);
+    csv << "step,axial_strain,axial_stress_MPa,lateral_strain\n";
+    Series s{rec.kind == "ucs" ? "UCS test" : "direct tension", {}, {}};
+    for (std::size_t i = 0; i + 3 < c.values.size(); i += 4) {
+      csv << c.values[i] << ',' << c.values[i + 1] << ',' << c.values[i + 2] << ','
+          << c.values[i + 3] << '\n';
+      s.x.push_back(100 * c.values[i + 1]);
+      s.y.push_back(c.values[i + 2]);
+    }
+    write_svg_plot(stem + "_curve.svg", {s},
+                   {std::string(rec.kind == "ucs" ? "Uniaxial compression" : "Direct tension") +
+                        " (2D, unit depth)",
+                    "axial strain [%]", "axial stress [MPa]", false});
+  }
+}
+
+double result(const db::RunRecord& rec, const char* name) {
+  auto it = rec.results.find(name);
+  return it == rec.results.end() ? 0.0 : it->second;
 }
 
 int execute(const RunArgs& a) {
@@ -61,15 +119,18 @@ int execute(const RunArgs& a) {
   scene.run.progress = !a.no_progress && !a.json;
   validate_scene(scene);
   std::vector<solver::LabTestKind> kinds;
-  const std::string test =
-      a.test.empty()
-          ? (scene.loading.kind == solver::LabTestKind::kDirectTension ? "tension" : "ucs")
-          : a.test;
+  const std::string test = a.test.empty() ? kind_name(scene.loading.kind) : a.test;
   if (test == "ucs" || test == "both") kinds.push_back(solver::LabTestKind::kUniaxialCompression);
   if (test == "tension" || test == "both") kinds.push_back(solver::LabTestKind::kDirectTension);
 
-  const solver::Specimen specimen =
-      solver::generate_specimen(scene.specimen, scene.flat_joint, scene.run);
+  std::optional<db::RunStore> store;
+  if (!a.no_db) store.emplace(a.db.empty() ? db::RunStore::default_path() : a.db);
+  std::optional<solver::Specimen> specimen;  // generated only if some test must be computed
+  auto get_specimen = [&]() -> const solver::Specimen& {
+    if (!specimen)
+      specimen = solver::generate_specimen(scene.specimen, scene.flat_joint, scene.run);
+    return *specimen;
+  };
   std::filesystem::create_directories(a.out_dir);
   const std::string base =
       a.name.empty() ? (a.scene_path.empty() ? std::string("rockcal")
@@ -78,58 +139,79 @@ int execute(const RunArgs& a) {
   nlohmann::json report;
   report["scene"] = scene.source;
   report["seed"] = scene.specimen.seed;
-  report["specimen"] = {{"particles", specimen.report.particle_count},
-                        {"flat_joints", specimen.report.bond_count},
-                        {"porosity", specimen.report.porosity},
-                        {"coordination_number", specimen.report.coordination_number},
-                        {"floaters_removed", specimen.report.floaters_removed},
-                        {"genesis_seconds", specimen.report.wall_seconds}};
+  report["code_version"] = ROCKCAL_VERSION;
+  if (store) report["store"] = store->path();
   int rc = 0;
   for (auto kind : kinds) {
     solver::LoadingOptions loading = scene.loading;
     loading.kind = kind;
-    const solver::LabResult r =
-        solver::run_lab_test(specimen, scene.flat_joint, loading, scene.run);
-    const bool ucs = kind == solver::LabTestKind::kUniaxialCompression;
-    const std::string stem = a.out_dir + "/" + base + (ucs ? "_ucs" : "_tension");
-    report[ucs ? "ucs" : "tension"] = to_json(r);
-    if (!solver::usable(r.status)) {
-      spdlog::error("{} test {}: {}", ucs ? "UCS" : "tension", solver::to_string(r.status),
-                    r.message);
+    // The key covers everything that changes the numbers; thread count and logging do not.
+    Scene keyed = scene;
+    keyed.loading = loading;
+    keyed.run.threads = 1;
+    keyed.run.progress = false;
+    keyed.run.record_cracks = false;
+    const std::string inputs = scene_to_toml(keyed);
+    const std::string key = db::run_key(inputs, scene.specimen.seed, ROCKCAL_VERSION);
+    const std::string stem = a.out_dir + "/" + base + "_" + kind_name(kind);
+    std::optional<solver::LabResult> fresh;
+    auto compute = [&] {
+      fresh = solver::run_lab_test(get_specimen(), scene.flat_joint, loading, scene.run);
+      return to_record(*fresh, *specimen, scene, inputs);
+    };
+    bool reused = false;
+    db::RunRecord rec = store ? store->fetch_or_run(key, compute, &reused) : compute();
+    if (!store) rec.key = key;
+    nlohmann::json j(rec.results);
+    j["status"] = rec.status;
+    j["run_key"] = key;
+    j["reused"] = reused;
+    j["steps"] = rec.steps;
+    j["wall_seconds"] = rec.wall_seconds;
+    report[kind_name(kind)] = j;
+    const bool ok = rec.status == "completed" || rec.status == "strain_limit";
+    if (!ok) {
+      spdlog::error("{} test {}", kind_name(kind), rec.status);
       rc = 2;
       continue;
     }
-    solver::write_curve_csv(r, stem + "_curve.csv");
-    solver::write_curve_svg(r, stem + "_curve.svg");
-    solver::write_specimen_vtk(specimen, r, stem + "_specimen.vtk");
-    if (scene.run.record_cracks) solver::write_cracks_vtk(r, stem + "_cracks.vtk");
-    if (!a.json) {
-      if (ucs) {
-        std::cout << fmt::format(
-            "UCS  = {:8.2f} MPa   E = {:7.2f} GPa   nu = {:.3f}   (2D values; tangent 40-60% of "
-            "peak)   cracks {} tensile / {} shear   {} steps in {:.1f} s  [{}]\n",
-            r.peak_stress / 1e6, r.young_modulus / 1e9, r.poisson_ratio, r.tensile_cracks,
-            r.shear_cracks, r.steps, r.wall_seconds, solver::to_string(r.status));
-      } else {
-        std::cout << fmt::format(
-            "TS   = {:8.2f} MPa   cracks {} tensile / {} shear   {} steps in {:.1f} s  [{}]\n",
-            r.peak_stress / 1e6, r.tensile_cracks, r.shear_cracks, r.steps, r.wall_seconds,
-            solver::to_string(r.status));
-      }
-      std::cout << "     curve: " << stem << "_curve.csv (.svg), specimen: " << stem
-                << "_specimen.vtk\n";
+    write_curve(rec, stem);
+    if (fresh) {
+      solver::write_specimen_vtk(*specimen, *fresh, stem + "_specimen.vtk");
+      if (scene.run.record_cracks) solver::write_cracks_vtk(*fresh, stem + "_cracks.vtk");
     }
+    if (a.json) continue;
+    const std::string origin =
+        reused ? fmt::format("stored run {} from {}, not recomputed", key, rec.created_at)
+               : fmt::format("{} steps in {:.1f} s, stored as {}", rec.steps, rec.wall_seconds,
+                             store ? key : std::string("(no store)"));
+    if (kind == solver::LabTestKind::kUniaxialCompression) {
+      std::cout << fmt::format(
+          "UCS  = {:8.2f} MPa   E = {:7.2f} GPa   nu = {:.3f}   (2D values; tangent 40-60% of "
+          "peak)   cracks {:.0f} tensile / {:.0f} shear   [{}; {}]\n",
+          result(rec, "UCS_MPa"), result(rec, "E_GPa"), result(rec, "nu"),
+          result(rec, "tensile_cracks"), result(rec, "shear_cracks"), rec.status, origin);
+    } else {
+      std::cout << fmt::format(
+          "TS   = {:8.2f} MPa   cracks {:.0f} tensile / {:.0f} shear   [{}; {}]\n",
+          result(rec, "TS_MPa"), result(rec, "tensile_cracks"), result(rec, "shear_cracks"),
+          rec.status, origin);
+    }
+    std::cout << "     curve: " << stem << "_curve.csv (.svg)"
+              << (fresh ? ", specimen: " + stem + "_specimen.vtk" : std::string()) << "\n";
   }
-  if (report.contains("ucs") && report.contains("tension") && report["tension"]["TS_MPa"] > 0)
+  if (report.contains("ucs") && report.contains("tension") && report["ucs"].contains("UCS_MPa") &&
+      report["tension"].contains("TS_MPa"))
     report["UCS_over_TS"] =
         report["ucs"]["UCS_MPa"].get<double>() / report["tension"]["TS_MPa"].get<double>();
   if (a.json) {
     std::cout << report.dump(2) << "\n";
-  } else {
+  } else if (report["ucs"].contains("particles") || report["tension"].contains("particles")) {
+    const auto& any = report.contains("ucs") ? report["ucs"] : report["tension"];
     std::cout << fmt::format(
-        "specimen: {} particles, {} flat joints, porosity {:.3f}, coordination {:.2f}\n",
-        specimen.report.particle_count, specimen.report.bond_count, specimen.report.porosity,
-        specimen.report.coordination_number);
+        "specimen: {:.0f} particles, {:.0f} flat joints, porosity {:.3f}, coordination {:.2f}\n",
+        any.value("particles", 0.0), any.value("flat_joints", 0.0), any.value("porosity", 0.0),
+        any.value("coordination_number", 0.0));
   }
   std::ofstream(a.out_dir + "/" + base + "_result.json") << report.dump(2) << "\n";
   return rc;
@@ -152,6 +234,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--wd", args->width_over_d, "width over median diameter (overrides)");
   cmd->add_option("--threads", args->threads, "threads inside the run");
   cmd->add_option("--cracks", args->record_cracks, "record every crack event (true/false)");
+  cmd->add_option("--db", args->db, "run store (default $ROCKCAL_DB or ./rockcal.db)");
+  cmd->add_flag("--no-db", args->no_db, "do not use the run store (always compute)");
   cmd->add_flag("--json", args->json, "print the result as JSON");
   cmd->add_flag("--no-progress", args->no_progress, "no progress line");
   cmd->callback([args]() {

@@ -15,45 +15,6 @@ std::ofstream open(const std::string& path) {
 }
 }  // namespace
 
-void write_curve_csv(const LabResult& r, const std::string& path) {
-  auto f = open(path);
-  f << "step,axial_strain,axial_stress_MPa,lateral_strain\n";
-  for (const CurvePoint& p : r.curve)
-    f << p.step << ',' << p.axial_strain << ',' << p.axial_stress / 1e6 << ',' << p.lateral_strain
-      << '\n';
-}
-
-void write_curve_svg(const LabResult& r, const std::string& path) {
-  auto f = open(path);
-  const double W = 640, H = 420, L = 70, B = 50, T = 20, R = 20;
-  double smax = 1e-12, emax = 1e-12;
-  for (const CurvePoint& p : r.curve) {
-    smax = std::max(smax, p.axial_stress / 1e6);
-    emax = std::max(emax, p.axial_strain * 100);
-  }
-  auto px = [&](double e) { return L + (W - L - R) * e / emax; };
-  auto py = [&](double s) { return H - B - (H - B - T) * std::max(0.0, s) / smax; };
-  f << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
-    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' "
-       "fill='white'/>\n";
-  f << "<line x1='" << L << "' y1='" << H - B << "' x2='" << W - R << "' y2='" << H - B
-    << "' stroke='black'/><line x1='" << L << "' y1='" << T << "' x2='" << L << "' y2='" << H - B
-    << "' stroke='black'/>\n";
-  for (int i = 0; i <= 5; ++i) {
-    f << "<text x='" << px(emax * i / 5) - 10 << "' y='" << H - B + 16 << "'>"
-      << std::round(emax * i / 5 * 1000) / 1000 << "</text>";
-    f << "<text x='" << 10 << "' y='" << py(smax * i / 5) + 4 << "'>"
-      << std::round(smax * i / 5 * 10) / 10 << "</text>\n";
-  }
-  f << "<text x='" << W / 2 - 60 << "' y='" << H - 10 << "'>axial strain [%]</text>";
-  f << "<text x='12' y='14'>" << (r.kind == LabTestKind::kUniaxialCompression ? "UCS" : "tension")
-    << " stress [MPa], peak " << std::round(r.peak_stress / 1e4) / 100 << "</text>\n";
-  f << "<polyline fill='none' stroke='#c0392b' stroke-width='1.5' points='";
-  for (const CurvePoint& p : r.curve)
-    f << px(p.axial_strain * 100) << ',' << py(p.axial_stress / 1e6) << ' ';
-  f << "'/>\n</svg>\n";
-}
-
 void write_specimen_vtk(const Specimen& sp, const LabResult& r, const std::string& path) {
   auto f = open(path);
   const ParticleSet& p = r.final_particles.size() ? r.final_particles : sp.particles;

@@ -1,5 +1,5 @@
-// Files people look at: the stress-strain curve as CSV and an SVG plot, the final specimen with
-// its bonds and cracks as ParaView-readable legacy VTK.
+// The final specimen with its bonds and its cracks as ParaView-readable legacy VTK (curves are
+// written by cli/ from the stored run).
 #pragma once
 
 #include <string>
@@ -9,8 +9,6 @@
 
 namespace rockcal::solver {
 
-void write_curve_csv(const LabResult& result, const std::string& path);
-void write_curve_svg(const LabResult& result, const std::string& path);
 // Particles (radius, rotation) as points; bonds as lines coloured by their intact fraction.
 void write_specimen_vtk(const Specimen& specimen, const LabResult& result, const std::string& path);
 // Crack events as line segments with mode (1 tension, 2 shear) and step.
