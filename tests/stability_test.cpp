@@ -87,3 +87,28 @@ TEST(BadInput, ClearErrorsNamingTheKey) {
 
 }  // namespace
 }  // namespace rockcal::solver
+
+namespace rockcal::solver {
+namespace {
+
+TEST(DensityScaling, QuasiStaticRunTakesFewerStepsForTheSameStrength) {
+  // Inertial-mass scaling raises the step; in a quasi-static UCS test the peak must not move
+  // much (note 9.4). Off by default.
+  SpecimenOptions so;
+  so.width_over_d = 10;
+  const FlatJointOptions fj;
+  const Specimen sp = generate_specimen(so, fj, {});
+  RunControl plain, scaled;
+  scaled.density_scaling = 3.0;
+  LoadingOptions load;
+  load.platen_velocity = 0.005;  // slower loading keeps the scaled run quasi-static
+  const LabResult a = run_lab_test(sp, fj, load, plain);
+  const LabResult b = run_lab_test(sp, fj, load, scaled);
+  ASSERT_TRUE(usable(a.status) && usable(b.status)) << b.message;
+  EXPECT_LT(double(b.steps), 0.5 * double(a.steps));
+  EXPECT_NEAR(b.peak_stress / a.peak_stress, 1.0, 0.15);
+  EXPECT_NEAR(b.young_modulus / a.young_modulus, 1.0, 0.1);
+}
+
+}  // namespace
+}  // namespace rockcal::solver
