@@ -47,7 +47,7 @@ TEST(Determinism, ThreadCountAndRepetitionDoNotChangeTheResult) {
   EXPECT_EQ(a.steps, b.steps);
   EXPECT_EQ(b.cracks.size(), std::size_t(b.tensile_cracks + b.shear_cracks));
   // Pinned: a change of this value means the numbers changed (say why in the commit).
-  EXPECT_EQ(hash(a), 11603406140200263657ull) << "pinned hash; update deliberately";
+  EXPECT_EQ(hash(a), 10977235166804790106ull) << "pinned hash; update deliberately";
 }
 
 }  // namespace

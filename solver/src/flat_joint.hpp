@@ -69,7 +69,7 @@ inline void element_normal(double kn, double gap, double rotation, double a, dou
   // F = kn [g (d-c) - theta (d^2-c^2)/2],  M = kn [g (d^2-c^2)/2 - theta (d^3-c^3)/3]  (note 4.7)
   const double l1 = d - c;
   const double l2 = 0.5 * (d * d - c * c);
-  const double l3 = (d * d * d - c * c * c) / 3.0;
+  const double l3 = (d * d * d - c * c * c) * (1.0 / 3.0);
   force = kn * (gap * l1 - rotation * l2);
   moment = kn * (gap * l2 - rotation * l3);
 }
@@ -92,7 +92,9 @@ inline InterfaceResultant advance_interface(const InterfaceProperties& p, double
   const double g = gap, th = rotation;
   InterfaceResultant r{0.0, 0.0, 0.0, 0, 0};
   const int n = p.element_count;
-  const double length = 2.0 * p.half_length / n;
+  // 1/n and the other constant factors are multiplications, so the compiler can hoist them: a
+  // division per contact and step is a measurable share of the kernel.
+  const double length = 2.0 * p.half_length * (1.0 / n);
   if (intact) {
     // Fast path, exact while every element is bonded: all elements have seen the same shear
     // increments, so they share one tau; the weakest element (highest centroid stress, which
@@ -108,13 +110,14 @@ inline InterfaceResultant advance_interface(const InterfaceProperties& p, double
       const double area = 2.0 * p.half_length;
       r.normal_force = p.kn * area * g;
       r.shear_force = t * area;
-      r.moment = -p.kn * th * area * p.half_length * p.half_length / 3.0;
+      r.moment = -p.kn * th * area * p.half_length * p.half_length * (1.0 / 3.0);
       return r;
     }
     intact = false;  // something breaks this step: evaluate element by element
   }
-  const double own_inertia = length * length / 12.0;  // I_e / A_e of an element about its centroid
+  const double own_inertia = length * length * (1.0 / 12.0);  // I_e / A_e about the centroid
   const double shear_increment = p.ks * dUs;
+  const double inv_length = 1.0 / length;
   for (int e = 0; e < n; ++e) {
     const double a = -p.half_length + e * length;
     const double centroid = a + 0.5 * length;
@@ -150,7 +153,7 @@ inline InterfaceResultant advance_interface(const InterfaceProperties& p, double
       log(e, broke);
     }
     element_normal(p.kn, g, th, a, a + length, false, fn, m);
-    const double limit = -p.friction * fn / length;  // fn <= 0 when unbonded
+    const double limit = -p.friction * fn * inv_length;  // fn <= 0 when unbonded
     if ((t < 0.0 ? -t : t) > limit) t = t < 0.0 ? -limit : limit;
     tau[e] = t;
     r.normal_force += fn;

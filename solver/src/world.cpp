@@ -73,6 +73,7 @@ template <bool kLog>
 void World::flat_joint_forces() {
   const std::size_t n = joints.size();
   const int ne = joints.element_count;
+  const double tan_phi = joints.tan_friction_angle, friction = joints.friction;
   const double dt = timestep;
   const Particles& p = particles;
   ThreadScratch& scratch = scratch_[omp_get_thread_num()];
@@ -104,7 +105,10 @@ void World::flat_joint_forces() {
       const double dux = (v2x - v1x) * dt, duy = (v2y - v1y) * dt;
       const double dUn = dux * nx + duy * ny, dUs = dux * tx + duy * ty;
       const double dtheta = (p.spin[j] - p.spin[i]) * dt;
-      const InterfaceProperties props = joints.properties(k);
+      // Built from loop-invariant locals: the uint8 state stores may alias any member.
+      const InterfaceProperties props{
+          joints.half_length[k], joints.kn[k], joints.ks[k], joints.tensile[k],
+          joints.cohesion[k],    tan_phi,      friction,     ne};
       bool intact = joints.intact[k];
       InterfaceResultant r;
       if constexpr (kLog) {
@@ -170,7 +174,7 @@ void World::linear_forces() {
   const std::size_t n = contacts.size();
   const double dt = timestep;
   const Particles& p = particles;
-  const double E_star = linear.E_star, inv_ratio = 1.0 / linear.stiffness_ratio;
+  const double inv_ratio = 1.0 / linear.stiffness_ratio;
   const double mu = linear.friction;
 #pragma omp for schedule(static)
   for (std::size_t k = 0; k < n; ++k) {
@@ -191,8 +195,7 @@ void World::linear_forces() {
     const double overlap = reach - dist;
     const double arm = ri - 0.5 * overlap;
     const double cx = p.x[i] + arm * nx, cy = p.y[i] + arm * ny;
-    // Deformability method: Kn = A E*/L, A = 2 min(R1,R2), L = R1 + R2; Ks = Kn/k*.
-    const double Kn = 2.0 * std::min(ri, rj) * E_star / reach;
+    const double Kn = contacts.normal_stiffness[k];  // set at the rebuild
     const double Ks = Kn * inv_ratio;
     const double v1x = p.vx[i] - p.spin[i] * (cy - p.y[i]);
     const double v1y = p.vy[i] + p.spin[i] * (cx - p.x[i]);
@@ -370,6 +373,9 @@ void World::rebuild() {
     next.first.push_back(first[k]);
     next.second.push_back(second[k]);
     next.shear_force.push_back(history);
+    // Deformability method: Kn = A E*/L, A = 2 min(R1,R2), L = R1 + R2 (Ks = Kn/k*).
+    const double ri = p.radius[first[k]], rj = p.radius[second[k]];
+    next.normal_stiffness.push_back(2.0 * std::min(ri, rj) * linear.E_star / (ri + rj));
   }
   contacts = std::move(next);
   spdlog::debug("neighbour list rebuilt at step {}: {} flat joints, {} linear pairs", step_count,

@@ -64,6 +64,7 @@ struct LinearContactModel {
 struct LinearContacts {
   std::vector<std::int32_t> first, second;
   std::vector<double> shear_force;
+  std::vector<double> normal_stiffness;  // Kn per pair, from the radii at the rebuild
   std::size_t size() const { return first.size(); }
 };
 
