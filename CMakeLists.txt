@@ -30,14 +30,6 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 
-# Code version recorded with every run.
-execute_process(COMMAND git describe --always --dirty --abbrev=12
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE ROCKCAL_GIT
-                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ROCKCAL_GIT)
-  set(ROCKCAL_GIT "unknown")
-endif()
-
 add_subdirectory(solver)
 add_subdirectory(regress)
 add_subdirectory(db)

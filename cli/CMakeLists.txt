@@ -5,7 +5,13 @@ add_library(rockcal_cli_lib STATIC scene_file.cpp regress_files.cpp plot.cpp run
 target_include_directories(rockcal_cli_lib PUBLIC .)
 target_link_libraries(rockcal_cli_lib PUBLIC rockcal_calibrate rockcal_solver rockcal_regress rockcal_db CLI11::CLI11
                       PkgConfig::TOMLPP spdlog::spdlog nlohmann_json::nlohmann_json)
-target_compile_definitions(rockcal_cli_lib PRIVATE ROCKCAL_VERSION="${PROJECT_VERSION}-${ROCKCAL_GIT}")
+# Regenerated on every build (cmake/version.cmake), not frozen at configure time.
+add_custom_target(rockcal_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${CMAKE_BINARY_DIR}/generated/rockcal_version.h -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/rockcal_version.h)
+add_dependencies(rockcal_cli_lib rockcal_version)
+target_include_directories(rockcal_cli_lib PRIVATE ${CMAKE_BINARY_DIR}/generated)
 add_executable(rockcal main.cpp)
 target_link_libraries(rockcal PRIVATE rockcal_cli_lib)
 set_target_properties(rockcal PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

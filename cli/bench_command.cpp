@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "rockcal_version.h"
 #include "rockcal/solver/lab_test.hpp"
 #include "rockcal/solver/specimen.hpp"
 #include "scene_file.hpp"

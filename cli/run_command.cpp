@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "rockcal_version.h"
 #include "plot.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "rockcal/solver/lab_test.hpp"
