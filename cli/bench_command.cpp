@@ -12,9 +12,9 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "rockcal_version.h"
 #include "rockcal/solver/lab_test.hpp"
 #include "rockcal/solver/specimen.hpp"
+#include "rockcal_version.h"
 #include "scene_file.hpp"
 
 namespace rockcal::cli {

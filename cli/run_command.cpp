@@ -11,12 +11,12 @@
 #include <optional>
 
 #include "commands.hpp"
-#include "rockcal_version.h"
 #include "plot.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "rockcal/solver/lab_test.hpp"
 #include "rockcal/solver/output.hpp"
 #include "rockcal/solver/specimen.hpp"
+#include "rockcal_version.h"
 #include "scene_file.hpp"
 
 namespace rockcal::cli {

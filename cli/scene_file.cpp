@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <numbers>
@@ -73,10 +74,50 @@ void read_table(const toml::table& root, const std::string& file, const std::str
 
 }  // namespace
 
+// The validators speak SI and struct names; a scene file has units in its keys. Translate a
+// message "specimen.width = -0.054 is outside the allowed range (0, 100)" back to the file's key
+// and units: "specimen.width_mm = -54 is outside the allowed range (0, 100000)".
+std::string in_file_terms(const std::string& message) {
+  struct Name {
+    const char* si;
+    const char* file;
+    double factor;
+  };
+  static const Name names[] = {
+      {"specimen.width", "specimen.width_mm", 1e3},
+      {"specimen.height", "specimen.height_mm", 1e3},
+      {"specimen.density", "specimen.density_kg_m3", 1.0},
+      {"specimen.seating_stress", "specimen.seating_stress_MPa", 1e-6},
+      {"flat_joint.E_star", "flat_joint.E_star_GPa", 1e-9},
+      {"flat_joint.wall_E_star", "flat_joint.wall_E_star_GPa", 1e-9},
+      {"flat_joint.tensile_strength", "flat_joint.tensile_strength_MPa", 1e-6},
+      {"flat_joint.cohesion", "flat_joint.cohesion_MPa", 1e-6},
+      {"flat_joint.friction_angle", "flat_joint.friction_angle_deg", 180.0 / std::numbers::pi},
+      {"test.platen_velocity", "test.platen_velocity_m_s", 1.0},
+      {"test.strain_rate", "test.strain_rate_per_s", 1.0},
+  };
+  for (const Name& n : names) {
+    const std::string prefix = std::string(n.si) + " = ";
+    if (message.rfind(prefix, 0) != 0) continue;
+    double value = 0, lo = 0, hi = 0;
+    char open = 0, close = 0;
+    if (std::sscanf(message.c_str() + prefix.size(),
+                    "%lf is outside the allowed range %c%lf, %lf%c", &value, &open, &lo, &hi,
+                    &close) != 5)
+      break;
+    std::ostringstream m;
+    m.precision(8);
+    m << n.file << " = " << value * n.factor << " is outside the allowed range " << open
+      << lo * n.factor << ", " << hi * n.factor << close;
+    return m.str();
+  }
+  return message;
+}
+
 void validate_scene(const Scene& s) {
   for (const std::string& e :
        {s.specimen.validate(), s.flat_joint.validate(), s.loading.validate(), s.run.validate()})
-    if (!e.empty()) throw InputError(s.source + ": " + e + " (SI units inside; see README)");
+    if (!e.empty()) throw InputError(s.source + ": " + in_file_terms(e));
 }
 
 Scene read_scene(const std::string& path) {

@@ -58,7 +58,11 @@ TEST(SceneFile, OutOfRangeValuesNameKeyAndRange) {
             std::string::npos);
   EXPECT_NE(error_of("[flat_joint]\nelement_count = 2.5\n").find("must be an integer"),
             std::string::npos);
-  EXPECT_NE(error_of("[specimen]\nwidth_mm = -54\n").find("specimen.width"), std::string::npos);
+  EXPECT_NE(error_of("[specimen]\nwidth_mm = -54\n")
+                .find("specimen.width_mm = -54 is outside the allowed range (0, 100000)"),
+            std::string::npos);
+  EXPECT_NE(error_of("[flat_joint]\nE_star_GPa = -3\n").find("flat_joint.E_star_GPa = -3"),
+            std::string::npos);
   EXPECT_NE(error_of("[test]\nkind = \"shear\"\n").find("test.kind"), std::string::npos);
   EXPECT_NE(error_of("[specimen]\nporosity = nan\n").find("finite"), std::string::npos);
   EXPECT_NE(error_of("[specimen\n").find(":1:"), std::string::npos);

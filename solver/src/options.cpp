@@ -12,6 +12,7 @@ std::string check(const char* key, double value, double lo, double hi, bool open
       !std::isfinite(value) || (open ? (value <= lo || value >= hi) : (value < lo || value > hi));
   if (!bad) return {};
   std::ostringstream s;
+  s.precision(12);
   s << key << " = " << value << " is outside the allowed range " << (open ? "(" : "[") << lo << ", "
     << hi << (open ? ")" : "]");
   return s.str();
@@ -42,7 +43,8 @@ std::string FlatJointOptions::validate() const {
                       check("flat_joint.stiffness_ratio", stiffness_ratio, 0.1, 100.0),
                       check("flat_joint.tensile_strength", tensile_strength, 0.0, 1e10),
                       check("flat_joint.cohesion", cohesion, 0.0, 1e10),
-                      check("flat_joint.friction_angle", friction_angle, 0.0, 1.5533),
+                      check("flat_joint.friction_angle", friction_angle, 0.0,
+                            89.0 * 3.14159265358979323846 / 180.0),
                       check("flat_joint.friction", friction, 0.0, 10.0),
                       check("flat_joint.element_count", element_count, 1, 32),
                       check("flat_joint.radius_multiplier", radius_multiplier, 1e-3, 1.0),
