@@ -573,17 +573,4 @@ double World::bond_moment(std::size_t k) const {
       .moment;
 }
 
-std::uint64_t state_hash(const World& w) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&](const void* data, std::size_t bytes) {
-    const auto* c = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ c[i]) * 1099511628211ull;
-  };
-  const Particles& p = w.particles;
-  for (auto* v : {&p.x, &p.y, &p.vx, &p.vy, &p.spin}) mix(v->data(), v->size() * sizeof(double));
-  mix(w.joints.state.data(), w.joints.state.size());
-  mix(w.joints.tau.data(), w.joints.tau.size() * sizeof(double));
-  return h;
-}
-
 }  // namespace rockcal::solver

@@ -127,8 +127,6 @@ class World {
   void compute_loads();
   double slot_fx(std::size_t slot) const { return slots_[slot].fx; }
   double slot_fy(std::size_t slot) const { return slots_[slot].fy; }
-  double slot_moment_first(std::size_t slot) const { return slots_[slot].moment_first; }
-  double slot_moment_second(std::size_t slot) const { return slots_[slot].moment_second; }
   // Normal force (tension +) of bond k in its current state, and its moment on piece 2.
   double bond_normal_force(std::size_t k) const;
   double bond_moment(std::size_t k) const;
@@ -169,9 +167,5 @@ class World {
   double max_radius_ = 0.0;
   bool built_ = false;
 };
-
-// State hash (FNV-1a over the bytes of positions, velocities, spins and bond states) for the
-// determinism tests.
-std::uint64_t state_hash(const World& world);
 
 }  // namespace rockcal::solver
