@@ -50,14 +50,17 @@ void run_jaeger(const JaegerArgs& a) {
   require(a.step > 0 && a.step <= 45, "--step must be in (0, 45] deg");
   const regress::Joint joint{a.cj, a.phij * kDeg};
   // Intact strength under sigma_3 with the intact rock taken as frictionless beyond its UCS.
+  const double intact = a.ucs + a.sigma3;
+  auto sigma1 = [&](double beta_deg) {
+    return std::fmin(regress::jaeger_joint_sigma1(a.sigma3, beta_deg * kDeg, joint), intact);
+  };
   nlohmann::json rows = nlohmann::json::array();
   std::ofstream csv(a.out.file("jaeger.csv"));
   csv << "beta_deg,sigma1_MPa,normalised_ucs\n";
   if (!a.out.json) std::cout << " beta [deg]   sigma_1 [MPa]   sigma_1/sigma_us\n";
   for (double b = 0; b <= 90.0 + 1e-9; b += a.step) {
-    const double s1 =
-        std::fmin(regress::jaeger_joint_sigma1(a.sigma3, b * kDeg, joint), a.ucs + a.sigma3);
-    const double norm = s1 / (a.ucs + a.sigma3);
+    const double s1 = sigma1(b);
+    const double norm = s1 / intact;
     csv << b << ',' << s1 << ',' << norm << '\n';
     rows.push_back({{"beta_deg", b}, {"sigma1_MPa", s1}, {"normalised", norm}});
     if (!a.out.json) std::cout << fmt::format("{:11.1f}   {:13.3f}   {:16.4f}\n", b, s1, norm);
@@ -68,9 +71,7 @@ void run_jaeger(const JaegerArgs& a) {
                {}};
   for (double b = 0; b <= 90.0 + 1e-9; b += 0.25) {
     curve.x.push_back(b);
-    curve.y.push_back(
-        std::fmin(regress::jaeger_joint_sigma1(a.sigma3, b * kDeg, joint), a.ucs + a.sigma3) /
-        (a.ucs + a.sigma3));
+    curve.y.push_back(sigma1(b) / intact);
   }
   write_svg_plot(a.out.file("jaeger.svg"), {curve},
                  {"Jaeger's plane of weakness: normalised strength", "joint angle beta [deg]",

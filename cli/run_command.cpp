@@ -50,7 +50,7 @@ db::RunRecord to_record(const solver::LabResult& r, const solver::Specimen& sp, 
   rec.seed = scene.specimen.seed;
   rec.code_version = ROCKCAL_VERSION;
   rec.status = solver::to_string(r.status);
-  rec.wall_seconds = r.wall_seconds + sp.report.wall_seconds;
+  rec.wall_seconds = r.wall_seconds;  // the shared specimen's genesis is recorded separately
   rec.steps = r.steps;
   auto& v = rec.results;
   if (solver::usable(r.status)) {
@@ -70,6 +70,7 @@ db::RunRecord to_record(const solver::LabResult& r, const solver::Specimen& sp, 
   v["porosity"] = sp.report.porosity;
   v["coordination_number"] = sp.report.coordination_number;
   v["timestep_s"] = r.timestep;
+  v["genesis_seconds"] = sp.report.wall_seconds;
   // Inputs as columns too, so stored runs can be fitted directly (rockcal fit --study).
   v["k_star"] = scene.flat_joint.stiffness_ratio;
   v["E_star_GPa"] = scene.flat_joint.E_star / 1e9;

@@ -48,14 +48,18 @@ std::vector<double> zero_crossings(World& w, long steps) {
   return t;
 }
 
+// Mean period from the zero crossings (two per period).
+double mean_period(const std::vector<double>& crossings) {
+  return 2.0 * (crossings.back() - crossings.front()) / double(crossings.size() - 1);
+}
+
 TEST(TwoDisks, PeriodMatchesAnalyticWithSmallStep) {
   World w = two_disks(0.0, 0.01);
   const double T = 2 * std::numbers::pi * std::sqrt(reduced_mass(w) / spring_stiffness(w));
   w.fixed_timestep = T / 200;
   const auto t = zero_crossings(w, 4000);
   ASSERT_GE(t.size(), 30u);
-  const double period = 2.0 * (t.back() - t.front()) / double(t.size() - 1);
-  EXPECT_NEAR(period / T, 1.0, 0.005);
+  EXPECT_NEAR(mean_period(t) / T, 1.0, 0.005);
 }
 
 TEST(TwoDisks, PeriodFollowsDiscreteRecurrenceWithStableStep) {
@@ -69,8 +73,7 @@ TEST(TwoDisks, PeriodFollowsDiscreteRecurrenceWithStableStep) {
   const double discrete = 2.0 * std::numbers::pi / ((2.0 / dt) * std::asin(0.5 * omega * dt));
   const auto t = zero_crossings(w, 3000);
   ASSERT_GE(t.size(), 20u);
-  const double period = 2.0 * (t.back() - t.front()) / double(t.size() - 1);
-  EXPECT_NEAR(period / discrete, 1.0, 0.005);
+  EXPECT_NEAR(mean_period(t) / discrete, 1.0, 0.005);
 }
 
 TEST(TwoDisks, UndampedEnergyErrorIsBoundedNotSecular) {

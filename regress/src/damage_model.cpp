@@ -20,24 +20,23 @@
 namespace rockcal::regress {
 namespace {
 
+// Intact strength under sigma_3: the given uniaxial strength plus Kp sigma_3, or Mohr-Coulomb.
+double intact_strength(const DamageInputs& in) {
+  return in.intact_ucs > 0
+             ? in.intact_ucs + passive_coefficient(in.intact.friction_angle) * in.sigma3
+             : mohr_coulomb_sigma1(in.sigma3, in.intact.cohesion, in.intact.friction_angle);
+}
+
 // Whether the failure is by sliding on the joint (Jaeger's joint branch governs).
 bool joint_governs(const DamageInputs& in) {
-  const double intact =
-      in.intact_ucs > 0
-          ? in.intact_ucs + passive_coefficient(in.intact.friction_angle) * in.sigma3
-          : mohr_coulomb_sigma1(in.sigma3, in.intact.cohesion, in.intact.friction_angle);
-  return jaeger_joint_sigma1(in.sigma3, in.beta, in.joint) < intact;
+  return jaeger_joint_sigma1(in.sigma3, in.beta, in.joint) < intact_strength(in);
 }
 
 double failure_stress(const DamageInputs& in) {
   if (in.criterion == DamageCriterion::kHoekBrown)
     return in.sigma3 +
            in.hb_sigma_c * std::sqrt(in.hb_k_beta * in.hb_mi * in.sigma3 / in.hb_sigma_c + 1.0);
-  const double intact =
-      in.intact_ucs > 0
-          ? in.intact_ucs + passive_coefficient(in.intact.friction_angle) * in.sigma3
-          : mohr_coulomb_sigma1(in.sigma3, in.intact.cohesion, in.intact.friction_angle);
-  return std::fmin(intact, jaeger_joint_sigma1(in.sigma3, in.beta, in.joint));
+  return std::fmin(intact_strength(in), jaeger_joint_sigma1(in.sigma3, in.beta, in.joint));
 }
 
 }  // namespace

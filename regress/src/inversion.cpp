@@ -113,7 +113,6 @@ InversionResult invert_sequential(const Relations& r, const MacroProperties& tar
     why << "UCS = " << target.ucs_MPa << " MPa cannot be reached with c in [" << b.c_min << ", "
         << b.c_max << "] MPa; nearest c = " << m.c_MPa << ". ";
   }
-  out.evaluations = 0;
   out.message = why.str();
   finish(out, r, target, phi_deg);
   return out;
