@@ -9,5 +9,7 @@ void add_run_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_model_commands(CLI::App& app);  // jaeger, damage, dynamic
 void add_fit_commands(CLI::App& app);    // fit, invert
+void add_parity_command(CLI::App& app);
+void add_envelope_command(CLI::App& app);
 
 }  // namespace rockcal::cli

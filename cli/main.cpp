@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   rockcal::cli::add_bench_command(app);
   rockcal::cli::add_model_commands(app);
   rockcal::cli::add_fit_commands(app);
+  rockcal::cli::add_parity_command(app);
+  rockcal::cli::add_envelope_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

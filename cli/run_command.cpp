@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "lab_runs.hpp"
 #include "plot.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "rockcal/solver/lab_test.hpp"
@@ -37,66 +38,18 @@ struct RunArgs {
   bool no_db = false;
 };
 
-const char* kind_name(solver::LabTestKind k) {
-  return k == solver::LabTestKind::kUniaxialCompression ? "ucs" : "tension";
-}
-
-// The stored form of one lab test: scalar results, the curve, and what it ran on.
-db::RunRecord to_record(const solver::LabResult& r, const solver::Specimen& sp, const Scene& scene,
-                        const std::string& inputs) {
-  db::RunRecord rec;
-  rec.kind = kind_name(r.kind);
-  rec.inputs = inputs;
-  rec.seed = scene.specimen.seed;
-  rec.code_version = ROCKCAL_VERSION;
-  rec.status = solver::to_string(r.status);
-  rec.wall_seconds = r.wall_seconds;  // the shared specimen's genesis is recorded separately
-  rec.steps = r.steps;
-  auto& v = rec.results;
-  if (solver::usable(r.status)) {
-    if (r.kind == solver::LabTestKind::kUniaxialCompression) {
-      v["UCS_MPa"] = r.peak_stress / 1e6;
-      v["E_GPa"] = r.young_modulus / 1e9;
-      v["nu"] = r.poisson_ratio;
-    } else {
-      v["TS_MPa"] = r.peak_stress / 1e6;
-    }
-    v["peak_strain"] = r.peak_strain;
-  }
-  v["tensile_cracks"] = double(r.tensile_cracks);
-  v["shear_cracks"] = double(r.shear_cracks);
-  v["particles"] = double(sp.report.particle_count);
-  v["flat_joints"] = double(sp.report.bond_count);
-  v["porosity"] = sp.report.porosity;
-  v["coordination_number"] = sp.report.coordination_number;
-  v["timestep_s"] = r.timestep;
-  v["genesis_seconds"] = sp.report.wall_seconds;
-  // Inputs as columns too, so stored runs can be fitted directly (rockcal fit --study).
-  v["k_star"] = scene.flat_joint.stiffness_ratio;
-  v["E_star_GPa"] = scene.flat_joint.E_star / 1e9;
-  v["t_MPa"] = scene.flat_joint.tensile_strength / 1e6;
-  v["c_MPa"] = scene.flat_joint.cohesion / 1e6;
-  v["phi_b_deg"] = scene.flat_joint.friction_angle * 180.0 / 3.141592653589793;
-  v["width_over_d"] = scene.specimen.width_over_d;
-  db::Curve c{"stress_strain", {"step", "axial_strain", "axial_stress_MPa", "lateral_strain"}, {}};
-  for (const auto& p : r.curve)
-    c.values.insert(c.values.end(),
-                    {double(p.step), p.axial_strain, p.axial_stress / 1e6, p.lateral_strain});
-  rec.curves.push_back(std::move(c));
-  if (!r.message.empty()) rec.status += ": " + r.message;
-  return rec;
-}
-
 void write_curve(const db::RunRecord& rec, const std::string& stem) {
   for (const db::Curve& c : rec.curves) {
-    if (c.name != "stress_strain" || c.columns.size() != 4) continue;
+    if (c.name != "stress_strain" || c.columns.size() < 4) continue;
+    const std::size_t width = c.columns.size();
     std::ofstream csv(stem + "_curve.csv");
     csv.precision(10);
-    csv << "step,axial_strain,axial_stress_MPa,lateral_strain\n";
+    for (std::size_t k = 0; k < width; ++k) csv << (k ? "," : "") << c.columns[k];
+    csv << '\n';
     Series s{rec.kind == "ucs" ? "UCS test" : "direct tension", {}, {}};
-    for (std::size_t i = 0; i + 3 < c.values.size(); i += 4) {
-      csv << c.values[i] << ',' << c.values[i + 1] << ',' << c.values[i + 2] << ','
-          << c.values[i + 3] << '\n';
+    for (std::size_t i = 0; i + width - 1 < c.values.size(); i += width) {
+      for (std::size_t k = 0; k < width; ++k) csv << (k ? "," : "") << c.values[i + k];
+      csv << '\n';
       s.x.push_back(100 * c.values[i + 1]);
       s.y.push_back(c.values[i + 2]);
     }
@@ -127,12 +80,6 @@ int execute(const RunArgs& a) {
 
   std::optional<db::RunStore> store;
   if (!a.no_db) store.emplace(a.db.empty() ? db::RunStore::default_path() : a.db);
-  std::optional<solver::Specimen> specimen;  // generated only if some test must be computed
-  auto get_specimen = [&]() -> const solver::Specimen& {
-    if (!specimen)
-      specimen = solver::generate_specimen(scene.specimen, scene.flat_joint, scene.run);
-    return *specimen;
-  };
   std::filesystem::create_directories(a.out_dir);
   const std::string base =
       a.name.empty() ? (a.scene_path.empty() ? std::string("rockcal")
@@ -144,54 +91,42 @@ int execute(const RunArgs& a) {
   report["code_version"] = ROCKCAL_VERSION;
   if (store) report["store"] = store->path();
   int rc = 0;
-  for (auto kind : kinds) {
-    solver::LoadingOptions loading = scene.loading;
-    loading.kind = kind;
-    // The key covers everything that changes the numbers; thread count and logging do not.
-    Scene keyed = scene;
-    keyed.loading = loading;
-    keyed.run.threads = 1;
-    keyed.run.progress = false;
-    keyed.run.record_cracks = false;
-    const std::string inputs = scene_to_toml(keyed);
-    const std::string key = db::run_key(inputs, scene.specimen.seed, ROCKCAL_VERSION);
+  SceneRuns done = run_scene_tests(scene, kinds, store ? &*store : nullptr);
+  for (const LabRun& run : done.runs) {
+    const auto kind = run.kind;
+    const db::RunRecord& rec = run.record;
     const std::string stem = a.out_dir + "/" + base + "_" + kind_name(kind);
-    std::optional<solver::LabResult> fresh;
-    auto compute = [&] {
-      fresh = solver::run_lab_test(get_specimen(), scene.flat_joint, loading, scene.run);
-      return to_record(*fresh, *specimen, scene, inputs);
-    };
-    bool reused = false;
-    db::RunRecord rec = store ? store->fetch_or_run(key, compute, &reused) : compute();
-    if (!store) rec.key = key;
     nlohmann::json j(rec.results);
     j["status"] = rec.status;
-    j["run_key"] = key;
-    j["reused"] = reused;
+    j["run_key"] = run.key;
+    j["reused"] = run.reused;
     j["steps"] = rec.steps;
     j["wall_seconds"] = rec.wall_seconds;
     report[kind_name(kind)] = j;
-    const bool ok = rec.status == "completed" || rec.status == "strain_limit";
+    const std::string word = status_word(rec);
+    const bool ok = word == "completed" || word == "strain_limit";
     if (!ok) {
       spdlog::error("{} test {}", kind_name(kind), rec.status);
       rc = 2;
       continue;
     }
     write_curve(rec, stem);
-    if (fresh) {
-      solver::write_specimen_vtk(*specimen, *fresh, stem + "_specimen.vtk");
-      if (scene.run.record_cracks) solver::write_cracks_vtk(*fresh, stem + "_cracks.vtk");
+    if (run.fresh) {
+      solver::write_specimen_vtk(*done.specimen, *run.fresh, stem + "_specimen.vtk");
+      if (scene.run.record_cracks) solver::write_cracks_vtk(*run.fresh, stem + "_cracks.vtk");
     }
     if (a.json) continue;
     const std::string origin =
-        reused ? fmt::format("stored run {} from {}, not recomputed", key, rec.created_at)
-               : fmt::format("{} steps in {:.1f} s, stored as {}", rec.steps, rec.wall_seconds,
-                             store ? key : std::string("(no store)"));
+        run.reused ? fmt::format("stored run {} from {}, not recomputed", run.key, rec.created_at)
+                   : fmt::format("{} steps in {:.1f} s, stored as {}", rec.steps, rec.wall_seconds,
+                                 store ? run.key : std::string("(no store)"));
     if (kind == solver::LabTestKind::kUniaxialCompression) {
       std::cout << fmt::format(
-          "UCS  = {:8.2f} MPa   E = {:7.2f} GPa   nu = {:.3f}   (2D values; tangent 40-60% of "
-          "peak)   cracks {:.0f} tensile / {:.0f} shear   [{}; {}]\n",
+          "UCS  = {:8.2f} MPa   E = {:7.2f} GPa   nu = {:.3f}   (2D, elastic regime; ISRM "
+          "tangent at 50 %: {:.2f} GPa, {:.3f})   cracks {:.0f} tensile / {:.0f} shear   "
+          "[{}; {}]\n",
           result(rec, "UCS_MPa"), result(rec, "E_GPa"), result(rec, "nu"),
+          result(rec, "E_isrm_tangent_GPa"), result(rec, "nu_isrm_tangent"),
           result(rec, "tensile_cracks"), result(rec, "shear_cracks"), rec.status, origin);
     } else {
       std::cout << fmt::format(
@@ -200,7 +135,7 @@ int execute(const RunArgs& a) {
           rec.status, origin);
     }
     std::cout << "     curve: " << stem << "_curve.csv (.svg)"
-              << (fresh ? ", specimen: " + stem + "_specimen.vtk" : std::string()) << "\n";
+              << (run.fresh ? ", specimen: " + stem + "_specimen.vtk" : std::string()) << "\n";
   }
   if (report.contains("ucs") && report.contains("tension") && report["ucs"].contains("UCS_MPa") &&
       report["tension"].contains("TS_MPa"))

@@ -87,7 +87,9 @@ std::string in_file_terms(const std::string& message) {
       {"specimen.width", "specimen.width_mm", 1e3},
       {"specimen.height", "specimen.height_mm", 1e3},
       {"specimen.density", "specimen.density_kg_m3", 1.0},
-      {"specimen.seating_stress", "specimen.seating_stress_MPa", 1e-6},
+      {"specimen.material_pressure", "specimen.material_pressure_MPa", 1e-6},
+      {"specimen.packing_modulus", "specimen.packing_modulus_GPa", 1e-9},
+      {"specimen.installation_gap", "specimen.installation_gap_mm", 1e3},
       {"flat_joint.E_star", "flat_joint.E_star_GPa", 1e-9},
       {"flat_joint.wall_E_star", "flat_joint.wall_E_star_GPa", 1e-9},
       {"flat_joint.tensile_strength", "flat_joint.tensile_strength_MPa", 1e-6},
@@ -145,9 +147,10 @@ Scene read_scene(const std::string& path) {
               {"radius_ratio", real(sp.radius_ratio)},
               {"porosity", real(sp.porosity)},
               {"density_kg_m3", real(sp.density)},
+              {"material_pressure_MPa", real(sp.material_pressure, 1e6)},
+              {"packing_modulus_GPa", real(sp.packing_modulus, 1e9)},
               {"installation_gap_ratio", real(sp.installation_gap_ratio)},
-              {"seating_stress_MPa", real(sp.seating_stress, 1e6)},
-              {"min_contacts", integer(sp.min_contacts)},
+              {"installation_gap_mm", real(sp.installation_gap, 1e-3)},
               {"seed", seed(sp.seed)}});
   auto& fj = s.flat_joint;
   read_table(root, path, "flat_joint",
@@ -175,8 +178,12 @@ Scene read_scene(const std::string& path) {
               {"max_strain", real(ld.max_strain)},
               {"grip_fraction", real(ld.grip_fraction)},
               {"sample_strain", real(ld.sample_strain)},
-              {"modulus_low", real(ld.modulus_low)},
-              {"modulus_high", real(ld.modulus_high)}});
+              {"elastic_low", real(ld.elastic_low)},
+              {"elastic_high", real(ld.elastic_high)},
+              {"crack_initiation_fraction", real(ld.crack_initiation_fraction)},
+              {"elastic_min_points", integer(ld.elastic_min_points)},
+              {"isrm_low", real(ld.isrm_low)},
+              {"isrm_high", real(ld.isrm_high)}});
   if (kind == "tension") ld.kind = solver::LabTestKind::kDirectTension;
   auto& rc = s.run;
   read_table(root, path, "run",
@@ -191,7 +198,7 @@ Scene read_scene(const std::string& path) {
 
 std::string scene_to_toml(const Scene& s) {
   std::ostringstream o;
-  o.precision(12);
+  o.precision(15);
   const auto& sp = s.specimen;
   const auto& fj = s.flat_joint;
   const auto& ld = s.loading;
@@ -199,9 +206,10 @@ std::string scene_to_toml(const Scene& s) {
   o << "[specimen]\nwidth_mm = " << sp.width * 1e3 << "\nheight_mm = " << sp.height * 1e3
     << "\nwidth_over_d = " << sp.width_over_d << "\nradius_ratio = " << sp.radius_ratio
     << "\nporosity = " << sp.porosity << "\ndensity_kg_m3 = " << sp.density
+    << "\nmaterial_pressure_MPa = " << sp.material_pressure / 1e6
+    << "\npacking_modulus_GPa = " << sp.packing_modulus / 1e9
     << "\ninstallation_gap_ratio = " << sp.installation_gap_ratio
-    << "\nseating_stress_MPa = " << sp.seating_stress / 1e6
-    << "\nmin_contacts = " << sp.min_contacts << "\nseed = " << sp.seed << "\n\n";
+    << "\ninstallation_gap_mm = " << sp.installation_gap * 1e3 << "\nseed = " << sp.seed << "\n\n";
   o << "[flat_joint]\nE_star_GPa = " << fj.E_star / 1e9
     << "\nstiffness_ratio = " << fj.stiffness_ratio
     << "\ntensile_strength_MPa = " << fj.tensile_strength / 1e6
@@ -213,11 +221,41 @@ std::string scene_to_toml(const Scene& s) {
     << "\"\nplaten_velocity_m_s = " << ld.platen_velocity
     << "\nstrain_rate_per_s = " << ld.strain_rate << "\nstop_fraction = " << ld.stop_fraction
     << "\nmax_strain = " << ld.max_strain << "\ngrip_fraction = " << ld.grip_fraction
-    << "\nsample_strain = " << ld.sample_strain << "\nmodulus_low = " << ld.modulus_low
-    << "\nmodulus_high = " << ld.modulus_high << "\n\n";
+    << "\nsample_strain = " << ld.sample_strain << "\nelastic_low = " << ld.elastic_low
+    << "\nelastic_high = " << ld.elastic_high
+    << "\ncrack_initiation_fraction = " << ld.crack_initiation_fraction
+    << "\nelastic_min_points = " << ld.elastic_min_points << "\nisrm_low = " << ld.isrm_low
+    << "\nisrm_high = " << ld.isrm_high << "\n\n";
   o << "[run]\nlocal_damping = " << rc.local_damping << "\ntimestep_safety = " << rc.timestep_safety
     << "\ndensity_scaling = " << rc.density_scaling << "\nthreads = " << rc.threads
     << "\nrecord_cracks = " << (rc.record_cracks ? "true" : "false") << "\n";
+  return o.str();
+}
+
+std::string canonical_inputs(const Scene& s) {
+  // 17 significant digits round-trip every double: inputs that differ in any bit differ here.
+  std::ostringstream o;
+  o.precision(17);
+  const auto& sp = s.specimen;
+  const auto& g = sp.genesis;
+  const auto& fj = s.flat_joint;
+  const auto& ld = s.loading;
+  const auto& rc = s.run;
+  o << "specimen " << sp.width << ' ' << sp.height << ' ' << sp.width_over_d << ' '
+    << sp.radius_ratio << ' ' << sp.porosity << ' ' << sp.density << ' ' << sp.material_pressure
+    << ' ' << sp.packing_modulus << ' ' << sp.installation_gap_ratio << ' ' << sp.installation_gap
+    << ' ' << sp.seed << "\ngenesis " << g.cloud_radius_fraction << ' ' << g.expansion_stages << ' '
+    << g.stage_steps << ' ' << g.rearrangement_ratio << ' ' << g.rearrangement_step_limit << ' '
+    << g.pressure_tolerance << ' ' << g.packing_ratio << ' ' << g.servo_iteration_limit << ' '
+    << g.servo_steps << ' ' << g.servo_max_scale_step << "\nflat_joint " << fj.E_star << ' '
+    << fj.stiffness_ratio << ' ' << fj.tensile_strength << ' ' << fj.cohesion << ' '
+    << fj.friction_angle << ' ' << fj.friction << ' ' << fj.element_count << ' '
+    << fj.radius_multiplier << ' ' << fj.wall_E_star << "\ntest " << int(ld.kind) << ' '
+    << ld.platen_velocity << ' ' << ld.strain_rate << ' ' << ld.stop_fraction << ' '
+    << ld.max_strain << ' ' << ld.grip_fraction << ' ' << ld.sample_strain << ' ' << ld.elastic_low
+    << ' ' << ld.elastic_high << ' ' << ld.crack_initiation_fraction << ' ' << ld.elastic_min_points
+    << ' ' << ld.isrm_low << ' ' << ld.isrm_high << "\nrun " << rc.local_damping << ' '
+    << rc.timestep_safety << ' ' << rc.density_scaling << ' ' << rc.record_cracks << '\n';
   return o.str();
 }
 

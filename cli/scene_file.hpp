@@ -25,7 +25,10 @@ struct InputError : std::runtime_error {
 Scene read_scene(const std::string& path);
 // Validates all option structs of a scene; throws InputError naming the source.
 void validate_scene(const Scene& scene);
-// The scene as TOML text in the same schema (round-trips through read_scene).
+// The scene as TOML text in the same schema (round-trips through read_scene), for people.
 std::string scene_to_toml(const Scene& scene);
+// Every input that changes the numbers, in SI at full precision (17 digits), in a fixed order:
+// the text a run's content key is hashed from. Thread count and progress are not in it.
+std::string canonical_inputs(const Scene& scene);
 
 }  // namespace rockcal::cli

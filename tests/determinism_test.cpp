@@ -1,8 +1,10 @@
 // Same inputs and seed give the same numbers for 1 and 2 threads and on repetition (Box2D
 // test_determinism style): the final state hash is pinned.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cstdint>
+#include <vector>
 
 #include "rockcal/solver/lab_test.hpp"
 #include "rockcal/solver/specimen.hpp"
@@ -48,6 +50,24 @@ TEST(Determinism, ThreadCountAndRepetitionDoNotChangeTheResult) {
   EXPECT_EQ(b.cracks.size(), std::size_t(b.tensile_cracks + b.shear_cracks));
   // Pinned: a change of this value means the numbers changed (say why in the commit).
   EXPECT_EQ(hash(a), 10977235166804790106ull) << "pinned hash; update deliberately";
+}
+
+TEST(Determinism, OneThreadWorldsInsideACallersParallelRegionAreUnchanged) {
+  // A worker pool runs independent one-thread worlds inside its own parallel region; the step's
+  // worksharing loops must bind to the world's own region, not split across the pool.
+  SpecimenOptions so;
+  so.width_over_d = 8;
+  so.seed = 42;
+  const FlatJointOptions fj;
+  const RunControl one;
+  const Specimen sp = generate_specimen(so, fj, one);
+  const LoadingOptions load;
+  const std::uint64_t alone = hash(run_lab_test(sp, fj, load, one));
+  std::vector<std::uint64_t> pooled(2, 0);
+#pragma omp parallel for num_threads(2) schedule(static, 1)
+  for (int k = 0; k < 2; ++k) pooled[k] = hash(run_lab_test(sp, fj, load, one));
+  EXPECT_EQ(pooled[0], alone);
+  EXPECT_EQ(pooled[1], alone);
 }
 
 }  // namespace

@@ -322,3 +322,29 @@ TEST(FlatJoint, BatchLoopAndGatherEqualSinglePairSums) {
 
 }  // namespace
 }  // namespace rockcal::solver
+
+namespace rockcal::solver {
+namespace {
+
+TEST(FlatJointSet, SetWidePropertiesCannotBeChangedByALaterJoint) {
+  // The element arrays are strided by element_count, and friction is shared: a second joint
+  // with other values must be refused, not silently rewrite the first joint's.
+  FlatJointSet set;
+  FlatJointOptions a;
+  set.add(0, 1, 1e-3, 1e-3, a);
+  FlatJointOptions b = a;
+  b.element_count = a.element_count + 1;
+  EXPECT_THROW(set.add(1, 2, 1e-3, 1e-3, b), std::invalid_argument);
+  FlatJointOptions c = a;
+  c.friction = a.friction + 0.1;
+  EXPECT_THROW(set.add(1, 2, 1e-3, 1e-3, c), std::invalid_argument);
+  EXPECT_EQ(set.element_count, a.element_count);
+  EXPECT_EQ(set.size(), 1u);
+  FlatJointOptions stronger = a;  // per-joint values may differ
+  stronger.tensile_strength = 2 * a.tensile_strength;
+  set.add(1, 2, 1e-3, 1e-3, stronger);
+  EXPECT_EQ(set.tensile[1], 2 * a.tensile_strength);
+}
+
+}  // namespace
+}  // namespace rockcal::solver

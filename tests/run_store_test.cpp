@@ -7,8 +7,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -224,6 +226,23 @@ TEST(RunStore, StudiesRegressionsAndCalibrations) {
   EXPECT_DOUBLE_EQ(regs[0].coefficients[0], 0.155);
   EXPECT_DOUBLE_EQ(regs[0].standard_errors[1], 0.001);
   EXPECT_GT(store.save_calibration({0, "{}", "{}", "{}", "[]"}), 0);
+}
+
+TEST(RunStore, NanStandardErrorsSurviveTheRoundTrip) {
+  // An unidentifiable coefficient has a NaN standard error; reading it back must not truncate
+  // the list there.
+  const std::string path = temp_db("nan_se");
+  RunStore store(path);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  RegressionRecord reg{0, "thesis_ucs", "d", {1.0, 2.0, 3.0}, {0.1, nan, 0.3}, 0.9, 0.05, 10};
+  store.save_regression(reg);
+  const auto regs = store.regressions("thesis_ucs");
+  ASSERT_EQ(regs.size(), 1u);
+  ASSERT_EQ(regs[0].standard_errors.size(), 3u);
+  EXPECT_DOUBLE_EQ(regs[0].standard_errors[0], 0.1);
+  EXPECT_TRUE(std::isnan(regs[0].standard_errors[1]));
+  EXPECT_DOUBLE_EQ(regs[0].standard_errors[2], 0.3);
+  EXPECT_EQ(regs[0].coefficients.size(), 3u);
 }
 
 }  // namespace

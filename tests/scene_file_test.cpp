@@ -43,6 +43,17 @@ TEST(SceneFile, RoundTripsThroughToml) {
   EXPECT_EQ(scene_to_toml(a), scene_to_toml(b));
 }
 
+TEST(SceneFile, CanonicalInputsKeepFullPrecision) {
+  // Two inputs that differ beyond 12 significant digits must not share a stored run.
+  Scene a, b;
+  b.flat_joint.cohesion = a.flat_joint.cohesion * (1.0 + 1e-14);
+  ASSERT_NE(a.flat_joint.cohesion, b.flat_joint.cohesion);
+  EXPECT_NE(canonical_inputs(a), canonical_inputs(b));
+  Scene c = a;
+  c.run.threads = 2;  // does not change the numbers
+  EXPECT_EQ(canonical_inputs(a), canonical_inputs(c));
+}
+
 TEST(SceneFile, UnknownKeyIsNamedWithTheFile) {
   const std::string e = error_of("[flat_joint]\nE_star = 3\n");
   EXPECT_NE(e.find("unknown key flat_joint.E_star"), std::string::npos) << e;
@@ -66,6 +77,37 @@ TEST(SceneFile, OutOfRangeValuesNameKeyAndRange) {
   EXPECT_NE(error_of("[test]\nkind = \"shear\"\n").find("test.kind"), std::string::npos);
   EXPECT_NE(error_of("[specimen]\nporosity = nan\n").find("finite"), std::string::npos);
   EXPECT_NE(error_of("[specimen\n").find(":1:"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rockcal::cli
+
+#include "parity_cases.hpp"
+
+namespace rockcal::cli {
+namespace {
+
+TEST(ParityCases, ShippedThesisCasesCarryTheirPublishedValues) {
+  const auto cases = read_parity_cases(std::string(ROCKCAL_DATA_DIR) + "/parity/thesis.toml");
+  ASSERT_EQ(cases.size(), 5u);  // Table 3.7 x 4 -> Table 3.6, Table 4.4 -> Table 4.3
+  EXPECT_EQ(cases[0].name, "Avro granite");
+  EXPECT_DOUBLE_EQ(cases[0].reference[0], 188.53);
+  EXPECT_DOUBLE_EQ(cases[0].scene.flat_joint.E_star, 73.774e9);
+  EXPECT_EQ(cases[4].name, "Hawkesbury sandstone");
+  EXPECT_DOUBLE_EQ(cases[4].scene.specimen.width_over_d, 60.0);
+  EXPECT_DOUBLE_EQ(cases[4].reference[3], 0.20);
+}
+
+TEST(ParityCases, MissingReferenceIsNamed) {
+  const std::string path = ::testing::TempDir() + "parity_bad.toml";
+  std::ofstream(path) << "[[case]]\nname = \"x\"\nscene = \"" << ROCKCAL_DATA_DIR
+                      << "/scenes/coal.toml\"\npfc2d = { ucs_MPa = 1, ts_MPa = 1, E_GPa = 1 }\n";
+  try {
+    read_parity_cases(path);
+    FAIL() << "accepted a case without nu";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("pfc2d.nu"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

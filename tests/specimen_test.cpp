@@ -38,21 +38,46 @@ TEST(Genesis, SameSeedSameSpecimenBitForBit) {
   EXPECT_NE(a.particles.x, c.particles.x);
 }
 
-TEST(Genesis, WellConnectedAssemblyAtTheTargetDensity) {
-  const Specimen sp = generate_specimen(small(20), FlatJointOptions{}, {});
+TEST(Genesis, PackedToTheMaterialPressureWithoutDeletingGrains) {
+  SpecimenOptions o = small(20);
+  const Specimen sp = generate_specimen(o, FlatJointOptions{}, {});
   const GenesisReport& r = sp.report;
-  EXPECT_GT(r.coordination_number, 3.6);  // thesis: about 4.08
-  EXPECT_LT(r.coordination_number, 4.6);
-  EXPECT_GT(r.porosity, 0.14);
-  EXPECT_LT(r.porosity, 0.24);
-  EXPECT_LT(double(r.floaters_removed) / double(r.particle_count), 0.1);
-  std::vector<int> bonds(sp.particles.size(), 0);
-  for (std::size_t k = 0; k < sp.bonds.size(); ++k)
-    ++bonds[sp.bonds.first_index[k]], ++bonds[sp.bonds.second_index[k]];
-  // Interior grains carry >= 3 bonds; grains that touched the vessel may carry 2.
-  EXPECT_GE(*std::min_element(bonds.begin(), bonds.end()), 2);
-  const double rmin = 0.5 * 0.054 / 20 * 2 / 2.66;
-  EXPECT_NEAR(r.rmin / rmin, 1.0, 0.05);
+  // Packing to P_m by grain scaling (fistPkg): the wall pressure ends within the tolerance.
+  EXPECT_NEAR(r.packing_stress / o.material_pressure, 1.0, o.genesis.pressure_tolerance);
+  // No grain is deleted: the count is the cloud's, (1 - n) w l / mean disk area, to within the
+  // scatter of the random radii.
+  const double rmin = 0.5 * o.width / o.width_over_d * 2 / (1 + o.radius_ratio);
+  const double rmax = o.radius_ratio * rmin;
+  const double mean_area = 3.14159265358979 * (rmin * rmin + rmin * rmax + rmax * rmax) / 3;
+  EXPECT_NEAR(double(r.particle_count) / ((1 - o.porosity) * o.width * o.height / mean_area), 1.0,
+              0.03);
+  // A dense, well-connected network: packing at P_m / E_pack = 2 % overlaps the grains, so the
+  // porosity (overlaps neglected) falls below the cloud's and the coordination rises above the
+  // 4.08 the thesis reports for its installation gap.
+  EXPECT_LT(r.porosity, o.porosity);
+  EXPECT_GT(r.porosity, 0.05);
+  EXPECT_GT(r.coordination_number, 4.3);
+  EXPECT_LT(r.coordination_number, 5.6);
+  EXPECT_LT(double(r.rattler_count) / double(r.particle_count), 0.01);
+  EXPECT_LT(double(r.under_three_bonds_count) / double(r.particle_count), 0.05);
+  EXPECT_NEAR(r.installation_gap / r.rmin, o.installation_gap_ratio, 1e-12);
+}
+
+TEST(Genesis, LargerInstallationGapBondsMorePairsOfTheSamePacking) {
+  SpecimenOptions tight = small(12), wide = small(12);
+  tight.installation_gap_ratio = 0.0;
+  wide.installation_gap_ratio = 0.5;
+  const Specimen a = generate_specimen(tight, FlatJointOptions{}, {});
+  const Specimen b = generate_specimen(wide, FlatJointOptions{}, {});
+  EXPECT_EQ(a.particles.x, b.particles.x);  // g_i does not change the packing
+  EXPECT_GT(b.report.bond_count, a.report.bond_count);
+  // With g_i = 0 only overlapping (touching) pairs are bonded.
+  for (std::size_t k = 0; k < a.bonds.size(); ++k) {
+    const auto i = a.bonds.first_index[k], j = a.bonds.second_index[k];
+    const double d =
+        std::hypot(a.particles.x[j] - a.particles.x[i], a.particles.y[j] - a.particles.y[i]);
+    EXPECT_LE(d, a.particles.radius[i] + a.particles.radius[j]);
+  }
 }
 
 class SmallSpecimen : public ::testing::Test {
@@ -97,6 +122,52 @@ TEST_F(SmallSpecimen, YoungModulusScalesWithEffectiveModulus) {
   const LabResult b = test(*specimen_, doubled, LabTestKind::kUniaxialCompression);
   ASSERT_TRUE(usable(a.status) && usable(b.status));
   EXPECT_NEAR(b.young_modulus / a.young_modulus, 2.0, 0.1);
+}
+
+TEST_F(SmallSpecimen, ElasticConstantsDoNotDependOnBondStrengths) {
+  // Thesis eq. 3.15 and 3.17: in the elastic regime E and nu depend on E* and k* only. Scaling
+  // t and c together by 2 and by 0.5 moves the peak, not E or nu.
+  const FlatJointOptions base;
+  const LabResult a = test(*specimen_, base, LabTestKind::kUniaxialCompression);
+  ASSERT_EQ(a.status, RunStatus::kCompleted) << a.message;
+  for (double f : {2.0, 0.5}) {
+    FlatJointOptions scaled = base;
+    scaled.tensile_strength *= f;
+    scaled.cohesion *= f;
+    const LabResult b = test(*specimen_, scaled, LabTestKind::kUniaxialCompression);
+    ASSERT_EQ(b.status, RunStatus::kCompleted) << b.message;
+    EXPECT_GT(std::fabs(b.peak_stress / a.peak_stress - 1.0), 0.2) << "strengths did matter";
+    EXPECT_NEAR(b.young_modulus / a.young_modulus, 1.0, 0.02) << "t, c x " << f;
+    EXPECT_NEAR(b.poisson_ratio / a.poisson_ratio, 1.0, 0.02) << "t, c x " << f;
+  }
+}
+
+TEST_F(SmallSpecimen, BondFrictionAngleChangesNeitherElasticConstantsNorTensileStrength) {
+  // Thesis Fig. 3.8e: phi_b acts only once bonds slide in shear.
+  FlatJointOptions low, high;
+  low.friction_angle = 0.0;
+  high.friction_angle = 60.0 * 3.14159265358979 / 180.0;
+  const LabResult a = test(*specimen_, low, LabTestKind::kUniaxialCompression);
+  const LabResult b = test(*specimen_, high, LabTestKind::kUniaxialCompression);
+  ASSERT_EQ(a.status, RunStatus::kCompleted) << a.message;
+  ASSERT_EQ(b.status, RunStatus::kCompleted) << b.message;
+  EXPECT_NEAR(b.young_modulus / a.young_modulus, 1.0, 0.02);
+  EXPECT_NEAR(b.poisson_ratio / a.poisson_ratio, 1.0, 0.02);
+  const LabResult ta = test(*specimen_, low, LabTestKind::kDirectTension);
+  const LabResult tb = test(*specimen_, high, LabTestKind::kDirectTension);
+  ASSERT_TRUE(usable(ta.status) && usable(tb.status));
+  EXPECT_NEAR(tb.peak_stress / ta.peak_stress, 1.0, 0.02);
+}
+
+TEST_F(SmallSpecimen, TooCoarseACurveGivesNoElasticConstantsAndSaysWhy) {
+  // A completed result never carries E and nu read from a handful of points.
+  LoadingOptions load;
+  load.sample_strain = 5e-3;  // a few points to the peak
+  const LabResult r = run_lab_test(*specimen_, FlatJointOptions{}, load, RunControl{});
+  EXPECT_EQ(r.status, RunStatus::kNoElasticRegime);
+  EXPECT_NE(r.message.find("curve points"), std::string::npos) << r.message;
+  EXPECT_EQ(r.young_modulus, 0.0);
+  EXPECT_EQ(r.peak_stress, 0.0);
 }
 
 TEST_F(SmallSpecimen, TensileStrengthScalesWithBondTensileStrength) {

@@ -92,14 +92,21 @@ std::string join(const std::vector<double>& v) {
   return s.str();
 }
 
+// Inverse of join. strtod, unlike operator>>, reads "nan" and "inf", so a NaN standard error
+// (an unidentifiable coefficient) survives the round trip instead of truncating the list.
 std::vector<double> split(const std::string& text) {
   std::vector<double> v;
   std::string t = text;
   for (char& c : t)
     if (c == '[' || c == ']' || c == ',') c = ' ';
-  std::istringstream s(t);
-  double x;
-  while (s >> x) v.push_back(x);
+  const char* p = t.c_str();
+  while (true) {
+    char* end = nullptr;
+    const double x = std::strtod(p, &end);
+    if (end == p) break;
+    v.push_back(x);
+    p = end;
+  }
   return v;
 }
 

@@ -155,12 +155,21 @@ InversionResult invert_nlopt(const Relations& r, const MacroProperties& target, 
                            std::log(start.micro.t_MPa), std::log(start.micro.c_MPa)};
   for (int i = 0; i < 4; ++i)  // BOBYQA needs a start strictly inside the box
     x[i] = std::clamp(x[i], opt.get_lower_bounds()[i] + 1e-9, opt.get_upper_bounds()[i] - 1e-9);
-  double best = 0.0;
+  // Unreachable until an evaluation proves otherwise: a throw before (or during) the search
+  // must not read as a met target, so the cost is re-evaluated at the point NLopt left.
+  double best = HUGE_VAL;
   try {
     opt.optimize(x, best);
   } catch (const std::exception& e) {
     out.message = std::string("NLopt stopped: ") + e.what() + ". ";
+    std::vector<double> no_gradient;
+    best = HUGE_VAL;
+    try {
+      best = objective(x, no_gradient, &ctx);
+    } catch (const std::exception&) {
+    }
   }
+  if (!std::isfinite(best)) best = HUGE_VAL;
   out.micro = {std::exp(x[0]), std::exp(x[1]), std::exp(x[2]), std::exp(x[3])};
   out.evaluations = ctx.evaluations;
   out.reachable = best < 1e-8;

@@ -28,6 +28,8 @@ const char* to_string(RunStatus s) {
       return "particle_escape";
     case RunStatus::kNoPeak:
       return "no_peak";
+    case RunStatus::kNoElasticRegime:
+      return "no_elastic_regime";
   }
   return "unknown";
 }
@@ -149,18 +151,23 @@ LabResult run_lab_test(const Specimen& sp, const FlatJointOptions& c, const Load
       load.strain_rate > 0.0 ? 0.5 * load.strain_rate * sp.options.height : load.platen_velocity;
   w.speed_limit = std::max(100.0, 500.0 * velocity);
 
-  double ymin = 1e300, ymax = -1e300;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    ymin = std::min(ymin, p.y[i] - p.radius[i]);
-    ymax = std::max(ymax, p.y[i] + p.radius[i]);
-  }
+  // The specimen is the material in its vessel [0, w] x [0, l] (fistPkg "matV").
+  const double ymin = 0.0, ymax = sp.options.height;
   const double length0 = ymax - ymin;
   const double wall_E = c.wall_E_star > 0 ? c.wall_E_star : c.E_star;
   std::vector<std::int32_t> top_grip, bottom_grip;
   if (compression) {
-    // Frictionless platens touching the specimen's extreme particles, approaching at V each.
+    // Frictionless platens where the vessel's end walls were, approaching at V each. Each
+    // boundary grain's overlap with them is its seat, so the platens touch every boundary grain
+    // without force at the start (fistPkg removes grain-wall overlaps): no seating toe.
     w.walls = {make_wall(1, ymin, 1.0, velocity, wall_E),
                make_wall(1, ymax, -1.0, -velocity, wall_E)};
+    for (Wall& platen : w.walls) {
+      platen.seat.assign(p.size(), 0.0);
+      for (std::size_t i = 0; i < p.size(); ++i)
+        platen.seat[i] =
+            std::max(0.0, p.radius[i] - platen.normal_sign * (p.y[i] - platen.position));
+    }
   } else {
     const double grip = load.grip_fraction * sp.options.height;
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -234,12 +241,14 @@ LabResult run_lab_test(const Specimen& sp, const FlatJointOptions& c, const Load
       res.peak_strain = m.strain;
     }
     if (m.strain >= next_sample) {
-      res.curve.push_back({m.strain, m.stress, m.lateral, w.step_count});
+      res.curve.push_back(
+          {m.strain, m.stress, m.lateral, w.step_count, w.tensile_breaks + w.shear_breaks});
       next_sample = m.strain + load.sample_strain;
     }
     if (res.peak_stress > arm_level) armed = true;
     if (armed && m.stress < load.stop_fraction * res.peak_stress) {
-      res.curve.push_back({m.strain, m.stress, m.lateral, w.step_count});
+      res.curve.push_back(
+          {m.strain, m.stress, m.lateral, w.step_count, w.tensile_breaks + w.shear_breaks});
       res.status = RunStatus::kCompleted;
       break;
     }
@@ -252,11 +261,37 @@ LabResult run_lab_test(const Specimen& sp, const FlatJointOptions& c, const Load
     res.status = RunStatus::kNoPeak;
     res.message = "no load built up before the strain limit; check stiffness and strengths";
   }
+  res.total_elements = long(w.joints.size()) * w.joints.element_count;
   if (usable(res.status) && compression) {
+    const long initiation = long(load.crack_initiation_fraction * double(res.total_elements));
     const ElasticConstants ec =
-        tangent_elastic_constants(res.curve, load.modulus_low, load.modulus_high);
+        elastic_regime_constants(res.curve, load.elastic_low, load.elastic_high, initiation);
+    const ElasticConstants isrm =
+        tangent_elastic_constants(res.curve, load.isrm_low, load.isrm_high);
     res.young_modulus = ec.young_modulus;
     res.poisson_ratio = ec.poisson_ratio;
+    res.elastic_points = ec.points;
+    res.elastic_upper_stress = ec.upper_stress;
+    res.elastic_before_cracking = ec.before_cracking;
+    if (isrm.points >= 2) {
+      res.young_modulus_isrm = isrm.young_modulus;
+      res.poisson_ratio_isrm = isrm.poisson_ratio;
+    }
+    char why[256] = "";
+    if (ec.points < load.elastic_min_points)
+      std::snprintf(why, sizeof why,
+                    "only %d curve points between %.0f %% of the peak and crack initiation (at "
+                    "least %d needed): lower test.sample_strain or the loading rate",
+                    ec.points, 100 * load.elastic_low, load.elastic_min_points);
+    else if (!(ec.young_modulus > 0.0) || !(std::fabs(ec.poisson_ratio) < 1.0))
+      std::snprintf(why, sizeof why,
+                    "elastic regime gave E = %.4g GPa, nu = %.4g, which no 2D solid has (E > 0, "
+                    "-1 < nu < 1)",
+                    ec.young_modulus / 1e9, ec.poisson_ratio);
+    if (why[0]) {
+      res.status = RunStatus::kNoElasticRegime;
+      res.message = why;
+    }
   }
   if (!usable(res.status)) {
     // An unstable run produces no numbers.

@@ -26,16 +26,37 @@ std::string first_error(std::initializer_list<std::string> errors) {
 
 }  // namespace
 
+std::string GenesisOptions::validate() const {
+  return first_error(
+      {check("genesis.cloud_radius_fraction", cloud_radius_fraction, 0.05, 1.0),
+       check("genesis.expansion_stages", expansion_stages, 1, 10000),
+       check("genesis.stage_steps", stage_steps, 1, 1000000),
+       check("genesis.rearrangement_ratio", rearrangement_ratio, 0.0, 1.0, true),
+       check("genesis.rearrangement_step_limit", double(rearrangement_step_limit), 0, 1e8),
+       check("genesis.pressure_tolerance", pressure_tolerance, 0.0, 1.0, true),
+       check("genesis.packing_ratio", packing_ratio, 0.0, 1.0, true),
+       check("genesis.servo_iteration_limit", servo_iteration_limit, 1, 100000),
+       check("genesis.servo_steps", double(servo_steps), 1, 1e8),
+       check("genesis.servo_max_scale_step", servo_max_scale_step, 0.0, 0.1, true)});
+}
+
 std::string SpecimenOptions::validate() const {
-  return first_error({check("specimen.width", width, 0.0, 100.0, true),
-                      check("specimen.height", height, 0.0, 100.0, true),
-                      check("specimen.width_over_d", width_over_d, 2.0, 500.0),
-                      check("specimen.radius_ratio", radius_ratio, 1.0, 10.0),
-                      check("specimen.porosity", porosity, 0.0, 0.5, true),
-                      check("specimen.density", density, 0.0, 1e5, true),
-                      check("specimen.installation_gap_ratio", installation_gap_ratio, 0.0, 1.0),
-                      check("specimen.seating_stress", seating_stress, 0.0, 1e9, true),
-                      check("specimen.min_contacts", min_contacts, 0, 6)});
+  std::string e = first_error(
+      {check("specimen.width", width, 0.0, 100.0, true),
+       check("specimen.height", height, 0.0, 100.0, true),
+       check("specimen.width_over_d", width_over_d, 2.0, 500.0),
+       check("specimen.radius_ratio", radius_ratio, 1.0, 10.0),
+       check("specimen.porosity", porosity, 0.0, 0.5, true),
+       check("specimen.density", density, 0.0, 1e5, true),
+       check("specimen.material_pressure", material_pressure, 0.0, 1e9, true),
+       check("specimen.packing_modulus", packing_modulus, 1e6, 1e12),
+       check("specimen.installation_gap_ratio", installation_gap_ratio, 0.0, 1.0),
+       check("specimen.installation_gap", installation_gap, 0.0, 0.1 * width), genesis.validate()});
+  // Packing deeper than a tenth of the packing modulus would overlap grains by more than their
+  // size allows the small-overlap contact law to describe.
+  if (e.empty() && material_pressure > 0.1 * packing_modulus)
+    e = "specimen.material_pressure must be at most 0.1 x specimen.packing_modulus";
+  return e;
 }
 
 std::string FlatJointOptions::validate() const {
@@ -59,16 +80,22 @@ std::string RunControl::validate() const {
 }
 
 std::string LoadingOptions::validate() const {
-  std::string e = first_error({check("test.platen_velocity", platen_velocity, 0.0, 100.0, true),
-                               check("test.strain_rate", strain_rate, 0.0, 1e4),
-                               check("test.stop_fraction", stop_fraction, 0.0, 1.0, true),
-                               check("test.max_strain", max_strain, 0.0, 1.0, true),
-                               check("test.grip_fraction", grip_fraction, 0.0, 0.45, true),
-                               check("test.sample_strain", sample_strain, 0.0, 0.01, true),
-                               check("test.modulus_low", modulus_low, 0.0, 1.0, true),
-                               check("test.modulus_high", modulus_high, 0.0, 1.0, true)});
-  if (e.empty() && modulus_low >= modulus_high)
-    e = "test.modulus_low must be below test.modulus_high";
+  std::string e =
+      first_error({check("test.platen_velocity", platen_velocity, 0.0, 100.0, true),
+                   check("test.strain_rate", strain_rate, 0.0, 1e4),
+                   check("test.stop_fraction", stop_fraction, 0.0, 1.0, true),
+                   check("test.max_strain", max_strain, 0.0, 1.0, true),
+                   check("test.grip_fraction", grip_fraction, 0.0, 0.45, true),
+                   check("test.sample_strain", sample_strain, 0.0, 0.01, true),
+                   check("test.elastic_low", elastic_low, 0.0, 1.0),
+                   check("test.elastic_high", elastic_high, 0.0, 1.0, true),
+                   check("test.crack_initiation_fraction", crack_initiation_fraction, 0.0, 1.0),
+                   check("test.elastic_min_points", elastic_min_points, 2, 100000),
+                   check("test.isrm_low", isrm_low, 0.0, 1.0, true),
+                   check("test.isrm_high", isrm_high, 0.0, 1.0, true)});
+  if (e.empty() && elastic_low >= elastic_high)
+    e = "test.elastic_low must be below test.elastic_high";
+  if (e.empty() && isrm_low >= isrm_high) e = "test.isrm_low must be below test.isrm_high";
   return e;
 }
 

@@ -38,9 +38,18 @@ void Particles::add(double px, double py, double r, double density) {
 void FlatJointSet::add(std::int32_t i, std::int32_t j, double r_i, double r_j,
                        const FlatJointOptions& o, double initial_gap, bool bonded) {
   if (i > j) std::swap(i, j), std::swap(r_i, r_j);
-  element_count = o.element_count;
-  tan_friction_angle = std::tan(o.friction_angle);
-  friction = o.friction;
+  // Element count and friction are set-wide (the element arrays are strided by element_count):
+  // the first joint sets them, and a later joint may not silently change them for all others.
+  if (first.empty()) {
+    element_count = o.element_count;
+    tan_friction_angle = std::tan(o.friction_angle);
+    friction = o.friction;
+  } else if (o.element_count != element_count || std::tan(o.friction_angle) != tan_friction_angle ||
+             o.friction != friction) {
+    throw std::invalid_argument(
+        "FlatJointSet::add: element_count, friction_angle and friction are shared by every joint "
+        "of a set");
+  }
   first.push_back(i);
   second.push_back(j);
   half_length.push_back(o.radius_multiplier * std::min(r_i, r_j));
@@ -222,7 +231,8 @@ void World::wall_forces() {
     const double* coord = w.axis == 0 ? p.x.data() : p.y.data();
     double* force = w.axis == 0 ? wall_fx_.data() : wall_fy_.data();
     for (std::int32_t i : w.near) {
-      const double overlap = p.radius[i] - w.normal_sign * (coord[i] - w.position);
+      const double seat = w.seat.empty() ? 0.0 : w.seat[i];
+      const double overlap = p.radius[i] - w.normal_sign * (coord[i] - w.position) - seat;
       if (overlap <= 0.0) continue;
       const double f = 2.0 * w.E_star * overlap;  // Kn = A E*/L with A = 2R, L = R
       force[i] += w.normal_sign * f;
@@ -284,7 +294,9 @@ void World::finish_step(bool integrated) {
     for (std::int32_t i : w.near) wall_fx_[i] = wall_fy_[i] = 0.0;
   if (!integrated) return;
   double max_sq = 0.0;
-  for (const ThreadScratch& t : scratch_) max_sq = std::max(max_sq, t.max_disp_sq);
+  // Zeroed after reading: a team smaller than scratch_ (nested parallelism disabled) leaves no
+  // stale maximum behind.
+  for (ThreadScratch& t : scratch_) max_sq = std::max(max_sq, t.max_disp_sq), t.max_disp_sq = 0.0;
   max_disp_sq_ = max_sq;
   time += timestep;
   for (Wall& w : walls) {
@@ -311,12 +323,12 @@ void World::run_step_body() {
   const int threads = control.threads;
   if (int(scratch_.size()) != threads) scratch_.resize(threads);
   wall_forces();  // serial and cheap; depends on positions only
-  if (threads > 1) {
-#pragma omp parallel num_threads(threads)
-    step_body<kIntegrate>();
-  } else {
-    step_body<kIntegrate>();
-  }
+  // Always open the step's own region, even for one thread (the if clause then makes it a team of
+  // one at almost no cost): the orphaned worksharing loops bind to the innermost region, so
+  // without it a world stepped inside a caller's parallel region (a worker pool) would split its
+  // loops across the caller's threads and index scratch_ past its end.
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  step_body<kIntegrate>();
   finish_contacts();
   finish_step(kIntegrate);
 }

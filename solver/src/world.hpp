@@ -79,6 +79,10 @@ struct Wall {
   double force = 0.0;     // total normal force pushed onto the wall by particles this step (>= 0)
   double moved_since_build = 0.0;
   std::vector<std::int32_t> near;  // particles within reach since the last rebuild
+  // Per particle: the overlap at which its contact with this wall carries no force. A platen put
+  // where the vessel wall was starts touching every boundary grain without force, as fistPkg
+  // does by removing grain-wall overlaps after bonding. Empty: no offsets.
+  std::vector<double> seat;
 };
 inline Wall make_wall(int axis, double position, double normal_sign, double velocity,
                       double E_star) {

@@ -17,6 +17,9 @@ enum class RunStatus {
   kUnstable,        // NaN or energy blow-up: numbers are not to be used
   kParticleEscape,  // a particle left the domain: numbers are not to be used
   kNoPeak,          // no load was built up
+  // The curve has too few points before crack initiation to measure E and nu, or they came out
+  // physically impossible (E <= 0, 2D nu outside (-1, 1)): nothing is reported.
+  kNoElasticRegime,
 };
 const char* to_string(RunStatus status);
 inline bool usable(RunStatus s) {
@@ -40,6 +43,7 @@ struct CurvePoint {
   double axial_stress;    // [Pa], compression positive in UCS, tension positive in tension
   double lateral_strain;  // extension positive
   long step;
+  long broken_elements;  // flat-joint elements broken so far (tension + shear)
 };
 
 struct LabResult {
@@ -48,8 +52,17 @@ struct LabResult {
   std::string message;       // reason and remedy when not usable
   double peak_stress = 0.0;  // UCS or TS [Pa]
   double peak_strain = 0.0;
-  double young_modulus = 0.0;  // 2D E from the pre-peak tangent [Pa] (UCS only)
-  double poisson_ratio = 0.0;  // 2D nu (UCS only)
+  // 2D E [Pa] and nu in the elastic regime, before crack initiation (UCS only; see
+  // LoadingOptions::elastic_low and elastic_constants.hpp).
+  double young_modulus = 0.0;
+  double poisson_ratio = 0.0;
+  int elastic_points = 0;               // curve points in the elastic window
+  double elastic_upper_stress = 0.0;    // top of the elastic window [Pa]
+  bool elastic_before_cracking = true;  // the window ended before crack initiation
+  // The ISRM-style tangent over [isrm_low, isrm_high] x peak (extra output; cracked already).
+  double young_modulus_isrm = 0.0;
+  double poisson_ratio_isrm = 0.0;
+  long total_elements = 0;  // flat-joint elements in the specimen
   std::vector<CurvePoint> curve;
   long tensile_cracks = 0, shear_cracks = 0;
   std::vector<CrackEvent> cracks;  // only when RunControl::record_cracks

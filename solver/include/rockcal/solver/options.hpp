@@ -9,20 +9,61 @@
 
 namespace rockcal::solver {
 
-// Geometry and microstructure of the bonded-particle specimen (thesis Table 3.3).
+// Tuning constants of the genesis procedure (how hard it works, not what it builds). Each
+// default is justified where it is declared; none changes the material, only how closely and how
+// fast genesis reaches the state SpecimenOptions asks for.
+struct GenesisOptions {
+  // The random cloud is placed at this fraction of the final radii, so grains start almost
+  // without overlap and no start-up explosion throws grains through the vessel.
+  double cloud_radius_fraction = 0.5;
+  // Radius growth to full size in this many stages, velocities zeroed after each ("calm"
+  // cycling, fistPkg packing step 2); 30 stages keep each stage's overlap below ~2 % of a radius.
+  int expansion_stages = 30;
+  // Steps per expansion stage: about two wave transits across a grain cluster, enough for the
+  // new overlaps to push grains apart before the next growth.
+  int stage_steps = 60;
+  // Frictionless rearrangement ends at this mechanical ratio (fistPkg pk_ARatLimit 8e-3) or
+  // after rearrangement_step_limit steps.
+  double rearrangement_ratio = 1e-2;
+  long rearrangement_step_limit = 8000;
+  // Packing is accepted when the wall pressure is within pressure_tolerance of P_m (fistPkg
+  // pk_PTol = 1e-2) and the mechanical ratio is below packing_ratio.
+  double pressure_tolerance = 0.02;
+  double packing_ratio = 1e-2;
+  // Grain-scaling servo (fistPkg procedure 1): at most this many radius updates, each followed
+  // by up to servo_steps of cycling; a single update never changes radii by more than
+  // servo_max_scale_step (a larger jump overshoots P_m because the affine estimate of the
+  // pressure change ignores non-affine relaxation).
+  int servo_iteration_limit = 60;
+  long servo_steps = 1500;
+  double servo_max_scale_step = 2.5e-3;
+  std::string validate() const;
+};
+
+// Geometry and microstructure of the bonded-particle specimen (thesis Table 3.3) and the
+// material-genesis parameters of PFC's material-modelling support (fistPkg; formulation note 6.1).
 struct SpecimenOptions {
   double width = 0.054;        // w [m]
   double height = 0.108;       // l [m]
   double width_over_d = 45.0;  // w/d, d = median particle diameter
   double radius_ratio = 1.66;  // rmax/rmin, radii uniform in [rmin, rmax]
-  double porosity = 0.16;      // target 2D porosity (void area / total area)
-  double density = 2650.0;     // grain density [kg/m3], unit depth
-  // Flat joints are installed at grain pairs whose surface gap is <= installation_gap_ratio * rmin
-  // (thesis Table 4.4: g/rmin = 0.04).
-  double installation_gap_ratio = 0.04;
-  double seating_stress = 1.0e5;  // isotropic packing stress before bonding [Pa] (PFC4: ~0.1 MPa)
-  int min_contacts = 3;           // floaters (fewer contacts) are removed before bonding
+  // 2D porosity of the grain cloud (void area / vessel area, overlaps ignored): it fixes the
+  // number of grains. The porosity after packing to P_m is reported, not forced.
+  double porosity = 0.16;
+  double density = 2650.0;  // grain density [kg/m3], unit depth
+  // Packing: frictionless linear grain contacts of modulus packing_modulus (the vessel walls
+  // too) are squeezed by uniform grain scaling to the material pressure P_m (fistPkg examples:
+  // 30 MPa with 1.5 GPa). The overlaps this locks in decide the contact network.
+  double material_pressure = 30e6;  // P_m [Pa]
+  double packing_modulus = 1.5e9;   // E* of the packing contacts [Pa]
+  // Flat joints are installed stress-free at every grain pair whose surface gap is <= g_i:
+  // g_i = installation_gap [m] when it is > 0, else installation_gap_ratio * rmin. Default: the
+  // thesis' Table 3.3 g0 = 1e-4 in the unit its Table 3.1 gives (m), i.e. 0.1 mm, 0.22 rmin at
+  // w/d 45 (the Table 4.4 reading g/rmin = 0.04 was measured to miss PFC2D's UCS by 28 %).
+  double installation_gap_ratio = 0.0;
+  double installation_gap = 1e-4;
   std::uint64_t seed = 1;
+  GenesisOptions genesis;
 
   std::string validate() const;
 };
@@ -66,10 +107,16 @@ struct LoadingOptions {
   double max_strain = 0.05;       // stop at this axial strain whatever happens
   double grip_fraction = 0.1;     // direct tension: grips are the particles within this*l of an end
   double sample_strain = 2.0e-5;  // record a curve point every this much axial strain
-  // E and nu: least-squares tangent over the pre-peak points with stress in these fractions of
-  // the peak (ISRM-style tangent around 50 %).
-  double modulus_low = 0.4;
-  double modulus_high = 0.6;
+  // E and nu (the calibration values) in the elastic regime: pre-peak points with stress from
+  // elastic_low x peak (past the start-up of loading) up to crack initiation (broken elements
+  // above crack_initiation_fraction of all elements), and at most elastic_high x peak.
+  double elastic_low = 0.05;
+  double elastic_high = 0.5;
+  double crack_initiation_fraction = 0.002;
+  int elastic_min_points = 5;  // fewer points in the window: E and nu are not measured
+  // ISRM-style tangent over [isrm_low, isrm_high] x peak, reported as extra outputs.
+  double isrm_low = 0.4;
+  double isrm_high = 0.6;
   std::string validate() const;
 };
 

@@ -23,12 +23,16 @@ struct BondSet {
 
 struct GenesisReport {
   std::size_t particle_count = 0;
-  std::size_t floaters_removed = 0;
   std::size_t bond_count = 0;
+  // No grain is deleted. Grains without any flat joint (rattlers: they ride along as loose
+  // mass) and grains with fewer than 3 are counted so a user can judge the network.
+  std::size_t rattler_count = 0;
+  std::size_t under_three_bonds_count = 0;
   double porosity = 0.0;             // achieved 2D porosity (overlaps neglected)
-  double coordination_number = 0.0;  // mean bonded contacts per particle
+  double coordination_number = 0.0;  // mean flat joints per particle
   double rmin = 0.0, rmax = 0.0;
-  double packing_stress = 0.0;  // mean wall pressure before bonding [Pa]
+  double installation_gap = 0.0;  // g_i used [m]
+  double packing_stress = 0.0;    // mean wall pressure of the packing before bonding [Pa]
   long steps = 0;
   double wall_seconds = 0.0;
 };
@@ -40,8 +44,10 @@ struct Specimen {
   GenesisReport report;
 };
 
-// Random packing inside frictionless walls, radius expansion, adjustment to the seating stress,
-// floater removal and flat-joint installation (formulation note 6.2). Same options, same seed:
+// Material genesis as PFC's material-modelling support does it (formulation note 6.1): a grain
+// cloud in a vessel, frictionless rearrangement, packing to the material pressure P_m by grain
+// scaling, stress-free flat joints at every pair within the installation gap, vessel removed.
+// Same options, same seed:
 // the same specimen bit for bit. Throws std::invalid_argument on invalid options and
 // std::runtime_error when packing fails.
 Specimen generate_specimen(const SpecimenOptions& options, const FlatJointOptions& contacts,

@@ -1,0 +1,229 @@
+// `rockcal envelope`: the reachable envelope of the flat-joint model on rockcal's specimens. A
+// grid over k*, c/t and phi_b (E* and t fixed: E/E*, nu, UCS/TS and TS/t are dimensionless and,
+// by the thesis' dimensional analysis, do not depend on the stress scale) run as UCS + direct
+// tension; prints and writes which UCS/TS, E/E* and nu the model produces. The calibration
+// service reads it to say before any run whether a target rock is reachable.
+#include <omp.h>
+#include <spdlog/fmt/fmt.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "commands.hpp"
+#include "lab_runs.hpp"
+#include "plot.hpp"
+#include "rockcal_version.h"
+#include "scene_file.hpp"
+
+namespace rockcal::cli {
+namespace {
+
+struct EnvelopeArgs {
+  std::string scene_path;
+  double width_over_d = 20.0;
+  int seeds = 1;
+  std::vector<double> k_star = {1.0, 2.0, 4.0, 10.0};
+  std::vector<double> c_over_t = {1.0, 3.0, 10.0, 20.0};
+  std::vector<double> phi_b_deg = {0.0, 30.0, 60.0};
+  double E_star_GPa = 20.0;  // Table 3.4 base point
+  double t_MPa = 4.0;
+  int jobs = 0;
+  std::string out_dir = "out/envelope";
+  std::string db;
+  bool no_db = false;
+  bool json = false;
+  bool no_progress = false;
+};
+
+struct Point {
+  double k_star, c_over_t, phi_b_deg;
+  std::uint64_t seed;
+  std::optional<double> ucs, ts, E, nu;
+  std::string status;
+};
+
+void check_list(const std::vector<double>& v, const char* flag, double lo, double hi) {
+  if (v.empty()) throw InputError(fmt::format("{} needs at least one value", flag));
+  for (double x : v)
+    if (!std::isfinite(x) || x < lo || x > hi)
+      throw InputError(
+          fmt::format("{}: {} is outside the allowed range [{}, {}]", flag, x, lo, hi));
+}
+
+int execute(const EnvelopeArgs& a) {
+  check_list(a.k_star, "--k-star", 1.0, 20.0);
+  check_list(a.c_over_t, "--c-over-t", 0.1, 100.0);
+  check_list(a.phi_b_deg, "--phi-b", 0.0, 89.0);
+  if (a.seeds < 1 || a.seeds > 100) throw InputError("--seeds must be in [1, 100]");
+  if (!(a.width_over_d >= 5 && a.width_over_d <= 200)) throw InputError("--wd must be in [5, 200]");
+  Scene base = a.scene_path.empty() ? Scene{} : read_scene(a.scene_path);
+  base.specimen.width_over_d = a.width_over_d;
+  base.flat_joint.E_star = a.E_star_GPa * 1e9;
+  base.flat_joint.tensile_strength = a.t_MPa * 1e6;
+  std::vector<Point> points;
+  std::vector<Scene> scenes;
+  for (double k : a.k_star)
+    for (double ct : a.c_over_t)
+      for (double phi : a.phi_b_deg)
+        for (int s = 1; s <= a.seeds; ++s) {
+          Scene sc = base;
+          sc.flat_joint.stiffness_ratio = k;
+          sc.flat_joint.cohesion = ct * base.flat_joint.tensile_strength;
+          sc.flat_joint.friction_angle = phi * std::numbers::pi / 180.0;
+          sc.specimen.seed = std::uint64_t(s);
+          validate_scene(sc);
+          scenes.push_back(sc);
+          points.push_back({k, ct, phi, std::uint64_t(s), {}, {}, {}, {}, {}});
+        }
+  const std::string store_path =
+      a.no_db ? std::string() : (a.db.empty() ? db::RunStore::default_path() : a.db);
+  const int workers = a.jobs > 0 ? a.jobs : std::max(1, omp_get_num_procs());
+  const std::vector<SceneRuns> done =
+      run_batch(scenes, store_path, workers, "envelope", a.no_progress || a.json);
+  for (std::size_t j = 0; j < points.size(); ++j) {
+    std::string status = "completed";
+    for (const LabRun& run : done[j].runs) {
+      const std::string word = status_word(run.record);
+      if (word != "completed") {
+        status = fmt::format("{} {}", kind_name(run.kind), run.record.status);
+        continue;
+      }
+      if (run.kind == solver::LabTestKind::kUniaxialCompression) {
+        points[j].ucs = stored_value(run.record, "UCS_MPa");
+        points[j].E = stored_value(run.record, "E_GPa");
+        points[j].nu = stored_value(run.record, "nu");
+      } else {
+        points[j].ts = stored_value(run.record, "TS_MPa");
+      }
+    }
+    points[j].status = status;
+  }
+
+  std::filesystem::create_directories(a.out_dir);
+  std::ofstream csv(a.out_dir + "/envelope.csv");
+  csv << "k_star,c_over_t,phi_b_deg,seed,UCS_MPa,TS_MPa,E_GPa,nu,UCS_over_TS,E_over_E_star,"
+         "TS_over_t,status\n";
+  nlohmann::json report;
+  report["code_version"] = ROCKCAL_VERSION;
+  report["width_over_d"] = a.width_over_d;
+  report["E_star_GPa"] = a.E_star_GPa;
+  report["t_MPa"] = a.t_MPa;
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  std::map<std::pair<double, double>, Series> ratio_curves;  // (k*, phi_b) -> UCS/TS vs c/t
+  std::map<double, std::vector<double>> E_ratio_by_k, nu_by_k;
+  auto cell = [](const std::optional<double>& v) { return v ? fmt::format("{}", *v) : ""; };
+  for (const Point& p : points) {
+    std::optional<double> ratio, Er, tsr;
+    if (p.ucs && p.ts && *p.ts > 0) ratio = *p.ucs / *p.ts;
+    if (p.E) Er = *p.E / a.E_star_GPa;
+    if (p.ts) tsr = *p.ts / a.t_MPa;
+    csv << p.k_star << ',' << p.c_over_t << ',' << p.phi_b_deg << ',' << p.seed << ','
+        << cell(p.ucs) << ',' << cell(p.ts) << ',' << cell(p.E) << ',' << cell(p.nu) << ','
+        << cell(ratio) << ',' << cell(Er) << ',' << cell(tsr) << ",\"" << p.status << "\"\n";
+    const double v[3] = {ratio.value_or(NAN), Er.value_or(NAN), p.nu.value_or(NAN)};
+    for (int k = 0; k < 3; ++k)
+      if (std::isfinite(v[k])) lo[k] = std::min(lo[k], v[k]), hi[k] = std::max(hi[k], v[k]);
+    if (ratio) {
+      Series& s = ratio_curves[{p.k_star, p.phi_b_deg}];
+      s.label = fmt::format("k* {:g}, phi_b {:g}", p.k_star, p.phi_b_deg);
+      s.x.push_back(p.c_over_t);
+      s.y.push_back(*ratio);
+    }
+    if (Er) E_ratio_by_k[p.k_star].push_back(*Er);
+    if (p.nu) nu_by_k[p.k_star].push_back(*p.nu);
+    report["points"].push_back({{"k_star", p.k_star},
+                                {"c_over_t", p.c_over_t},
+                                {"phi_b_deg", p.phi_b_deg},
+                                {"seed", p.seed},
+                                {"UCS_over_TS", ratio ? nlohmann::json(*ratio) : nullptr},
+                                {"E_over_E_star", Er ? nlohmann::json(*Er) : nullptr},
+                                {"nu", p.nu ? nlohmann::json(*p.nu) : nullptr},
+                                {"TS_over_t", tsr ? nlohmann::json(*tsr) : nullptr},
+                                {"status", p.status}});
+  }
+  const char* names[3] = {"UCS_over_TS", "E_over_E_star", "nu"};
+  for (int k = 0; k < 3; ++k)
+    report["range"][names[k]] = {std::isfinite(lo[k]) ? nlohmann::json(lo[k]) : nullptr,
+                                 std::isfinite(hi[k]) ? nlohmann::json(hi[k]) : nullptr};
+  std::ofstream(a.out_dir + "/envelope.json") << report.dump(2) << "\n";
+  std::vector<Series> ratio_plot;
+  for (auto& [key, s] : ratio_curves) {
+    // Seeds of one c/t are averaged into one point per c/t.
+    std::map<double, std::pair<double, int>> mean;
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      mean[s.x[i]].first += s.y[i], ++mean[s.x[i]].second;
+    Series m{s.label, {}, {}, false};
+    for (auto& [x, sum] : mean) m.x.push_back(x), m.y.push_back(sum.first / sum.second);
+    ratio_plot.push_back(m);
+  }
+  write_svg_plot(a.out_dir + "/envelope_ucs_over_ts.svg", ratio_plot,
+                 {fmt::format("Reachable UCS/TS (w/d {:g}, E* {:g} GPa, t {:g} MPa)",
+                              a.width_over_d, a.E_star_GPa, a.t_MPa),
+                  "c/t", "UCS/TS", true});
+  Series Es{"E/E*", {}, {}, true}, nus{"nu", {}, {}, true};
+  for (auto& [k, v] : E_ratio_by_k)
+    for (double x : v) Es.x.push_back(k), Es.y.push_back(x);
+  for (auto& [k, v] : nu_by_k)
+    for (double x : v) nus.x.push_back(k), nus.y.push_back(x);
+  write_svg_plot(a.out_dir + "/envelope_elastic.svg", {Es, nus},
+                 {"Reachable E/E* and 2D nu (elastic regime) against k*", "k*", "E/E*, nu", true});
+  if (a.json) {
+    std::cout << report.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << fmt::format(
+      "rockcal envelope: {} points at w/d {:g} ({} seed(s)), E* {:g} GPa, t {:g} MPa\n",
+      points.size(), a.width_over_d, a.seeds, a.E_star_GPa, a.t_MPa);
+  std::cout << fmt::format("  {:>6} {:>6} {:>6} {:>9} {:>8} {:>7} {:>8}  {}\n", "k*", "c/t",
+                           "phi_b", "UCS/TS", "E/E*", "nu", "TS/t", "status");
+  for (const Point& p : points) {
+    auto f = [](const std::optional<double>& v, double scale = 1.0) {
+      return v ? fmt::format("{:.3f}", *v / scale) : std::string("-");
+    };
+    std::optional<double> ratio;
+    if (p.ucs && p.ts && *p.ts > 0) ratio = *p.ucs / *p.ts;
+    std::cout << fmt::format("  {:>6g} {:>6g} {:>6g} {:>9} {:>8} {:>7} {:>8}  {}\n", p.k_star,
+                             p.c_over_t, p.phi_b_deg, f(ratio), f(p.E, a.E_star_GPa), f(p.nu),
+                             f(p.ts, a.t_MPa), p.status);
+  }
+  std::cout << fmt::format(
+      "reached: UCS/TS {:.2f} to {:.2f}, E/E* {:.3f} to {:.3f}, nu {:.3f} to {:.3f}\n"
+      "written: {}/envelope.csv, envelope.json, envelope_ucs_over_ts.svg, envelope_elastic.svg\n",
+      lo[0], hi[0], lo[1], hi[1], lo[2], hi[2], a.out_dir);
+  return 0;
+}
+
+}  // namespace
+
+void add_envelope_command(CLI::App& app) {
+  auto args = std::make_shared<EnvelopeArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "envelope", "Map the UCS/TS, E/E* and nu the flat-joint model reaches over k*, c/t, phi_b");
+  cmd->add_option("--scene", args->scene_path, "base scene (default: built-in defaults)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--wd", args->width_over_d, "w/d of the specimens (default 20)");
+  cmd->add_option("--seeds", args->seeds, "realisations per point (default 1)");
+  cmd->add_option("--k-star", args->k_star, "stiffness ratios (default 1,2,4,10)")->delimiter(',');
+  cmd->add_option("--c-over-t", args->c_over_t, "cohesion over tensile strength (1,3,10,20)")
+      ->delimiter(',');
+  cmd->add_option("--phi-b", args->phi_b_deg, "bond friction angles [deg] (0,30,60)")
+      ->delimiter(',');
+  cmd->add_option("--E-star", args->E_star_GPa, "E* [GPa] (default 20, Table 3.4)");
+  cmd->add_option("--t", args->t_MPa, "bond tensile strength t [MPa] (default 4, Table 3.4)");
+  cmd->add_option("--jobs", args->jobs, "runs in parallel (default: one per core)");
+  cmd->add_option("--out", args->out_dir, "output directory (default out/envelope)");
+  cmd->add_option("--db", args->db, "run store (default $ROCKCAL_DB or ./rockcal.db)");
+  cmd->add_flag("--no-db", args->no_db, "do not use the run store (always compute)");
+  cmd->add_flag("--json", args->json, "print the report as JSON");
+  cmd->add_flag("--no-progress", args->no_progress, "no progress line");
+  cmd->callback([args]() { execute(*args); });
+}
+
+}  // namespace rockcal::cli

@@ -1,0 +1,46 @@
+#include "parity_cases.hpp"
+
+#include <spdlog/fmt/fmt.h>
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace rockcal::cli {
+
+std::vector<ParityCase> read_parity_cases(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}: {}", path, e.source().begin.line, e.description()));
+  }
+  const toml::array* list = root["case"].as_array();
+  if (!list || list->empty()) throw InputError(path + ": needs at least one [[case]] table");
+  std::vector<ParityCase> cases;
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    const toml::table* t = (*list)[i].as_table();
+    const std::string where = fmt::format("{}: case[{}]", path, i);
+    if (!t) throw InputError(where + " must be a table");
+    ParityCase c;
+    c.name = (*t)["name"].value_or(std::string());
+    c.source = (*t)["source"].value_or(std::string());
+    const auto scene = (*t)["scene"].value<std::string>();
+    if (c.name.empty() || !scene) throw InputError(where + ": needs name and scene (strings)");
+    c.scene = read_scene((dir / *scene).string());
+    const toml::table* ref = (*t)["pfc2d"].as_table();
+    if (!ref) throw InputError(where + ".pfc2d must be a table of the published values");
+    for (int k = 0; k < kPropertyCount; ++k) {
+      const auto v = (*ref)[kProperties[k].reference].value<double>();
+      if (!v || !std::isfinite(*v) || *v <= 0)
+        throw InputError(
+            fmt::format("{}.pfc2d.{} must be a positive number", where, kProperties[k].reference));
+      c.reference[k] = *v;
+    }
+    cases.push_back(std::move(c));
+  }
+  return cases;
+}
+
+}  // namespace rockcal::cli

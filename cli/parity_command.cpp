@@ -1,0 +1,228 @@
+// `rockcal parity`: runs the thesis' published flat-joint cases (its micro-parameters) on rockcal's
+// own specimens and sets each measured property beside the PFC2D value the thesis reports: mean
+// and COV over --seeds realisations, relative error, wall time. It is how a PFC user finds out
+// whether published micro-parameters transfer. Cases come from a TOML file (default
+// data/parity/thesis.toml); every run goes through the run store, so a repeat costs nothing.
+#include <omp.h>
+#include <spdlog/fmt/fmt.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "lab_runs.hpp"
+#include "parity_cases.hpp"
+#include "plot.hpp"
+#include "rockcal_version.h"
+#include "scene_file.hpp"
+
+namespace rockcal::cli {
+namespace {
+
+struct ParityArgs {
+  std::string cases_path = "data/parity/thesis.toml";
+  int seeds = 3;
+  bool quick = false;
+  double quick_width_over_d = 20.0;
+  int jobs = 0;  // 0: one per core
+  std::string out_dir = "out";
+  std::string db;
+  bool no_db = false;
+  bool json = false;
+  bool no_progress = false;
+};
+
+struct Job {
+  std::size_t case_index;
+  std::uint64_t seed;
+  SceneRuns runs;
+};
+
+struct Summary {
+  double mean = NAN, cov = NAN, error = NAN;
+  int count = 0;
+};
+
+Summary summarise(const std::vector<double>& v, double reference) {
+  Summary s;
+  s.count = int(v.size());
+  if (v.empty()) return s;
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  s.mean = sum / double(v.size());
+  double ss = 0.0;
+  for (double x : v) ss += (x - s.mean) * (x - s.mean);
+  s.cov = v.size() > 1 ? std::sqrt(ss / double(v.size() - 1)) / std::fabs(s.mean) : 0.0;
+  s.error = (s.mean - reference) / reference;
+  return s;
+}
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
+
+int execute(const ParityArgs& a) {
+  if (a.seeds < 1 || a.seeds > 1000) throw InputError("--seeds must be in [1, 1000]");
+  if (a.jobs < 0 || a.jobs > 1024) throw InputError("--jobs must be in [0, 1024]");
+  std::vector<ParityCase> cases = read_parity_cases(a.cases_path);
+  for (ParityCase& c : cases) {
+    if (a.quick) c.scene.specimen.width_over_d = a.quick_width_over_d;
+    c.scene.run.threads = 1;  // parallel across runs instead
+    c.scene.run.progress = false;
+    validate_scene(c.scene);
+  }
+  const std::string store_path =
+      a.no_db ? std::string() : (a.db.empty() ? db::RunStore::default_path() : a.db);
+  std::vector<Job> jobs;
+  std::vector<Scene> scenes;
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    for (int s = 1; s <= a.seeds; ++s) {
+      jobs.push_back({i, std::uint64_t(s), {}});
+      scenes.push_back(cases[i].scene);
+      scenes.back().specimen.seed = std::uint64_t(s);
+    }
+  const int workers = a.jobs > 0 ? a.jobs : std::max(1, omp_get_num_procs());
+  spdlog::info("parity: {} cases x {} seeds = {} scenes (UCS + tension) on {} workers{}",
+               cases.size(), a.seeds, jobs.size(), workers, a.quick ? " (quick)" : "");
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<SceneRuns> done =
+      run_batch(scenes, store_path, workers, "parity", a.no_progress || a.json);
+  for (std::size_t j = 0; j < jobs.size(); ++j) jobs[j].runs = std::move(done[j]);
+  const double total_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  nlohmann::json report;
+  report["cases_file"] = a.cases_path;
+  report["seeds"] = a.seeds;
+  report["quick"] = a.quick;
+  report["code_version"] = ROCKCAL_VERSION;
+  report["wall_seconds"] = total_seconds;
+  std::filesystem::create_directories(a.out_dir);
+  std::ofstream csv(a.out_dir + "/parity.csv");
+  csv << "case,width_over_d,property,pfc2d,rockcal_mean,rockcal_cov,relative_error,runs,"
+         "compute_seconds\n";
+  std::vector<Series> plot(kPropertyCount);
+  int misses = 0, failures = 0;
+  std::string table;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const ParityCase& c = cases[i];
+    std::vector<double> values[kPropertyCount];
+    double compute = 0.0;
+    std::vector<std::string> problems;
+    for (const Job& job : jobs) {
+      if (job.case_index != i) continue;
+      for (const LabRun& run : job.runs.runs) {
+        compute += run.record.wall_seconds;
+        if (const auto g = stored_value(run.record, "genesis_seconds");
+            g && !run.reused && run.kind == solver::LabTestKind::kUniaxialCompression)
+          compute += *g;
+        const std::string word = status_word(run.record);
+        if (word != "completed")
+          problems.push_back(
+              fmt::format("seed {} {}: {}", job.seed, kind_name(run.kind), run.record.status));
+        for (int k = 0; k < kPropertyCount; ++k) {
+          if (kProperties[k].from_ucs != (run.kind == solver::LabTestKind::kUniaxialCompression))
+            continue;
+          if (word != "completed") continue;
+          if (const auto v = stored_value(run.record, kProperties[k].result))
+            values[k].push_back(*v);
+        }
+      }
+    }
+    failures += int(problems.size());
+    nlohmann::json jc;
+    jc["name"] = c.name;
+    jc["source"] = c.source;
+    jc["width_over_d"] = c.scene.specimen.width_over_d;
+    jc["compute_seconds"] = compute;
+    jc["problems"] = problems;
+    table += fmt::format("\n{} (w/d {:g}; {}), {:.0f} s of compute\n", c.name,
+                         c.scene.specimen.width_over_d, c.source, compute);
+    table += fmt::format("  {:<10} {:>10} {:>10} {:>7} {:>9}\n", "property", "PFC2D", "rockcal",
+                         "COV", "error");
+    for (int k = 0; k < kPropertyCount; ++k) {
+      const Summary s = summarise(values[k], c.reference[k]);
+      const bool miss = !(std::fabs(s.error) <= 0.10);
+      misses += miss;
+      table +=
+          fmt::format("  {:<10} {:>10.4g} {:>10.4g} {:>6.1f}% {:>+8.1f}%{}\n", kProperties[k].label,
+                      c.reference[k], s.mean, 100 * s.cov, 100 * s.error, miss ? "  > 10 %" : "");
+      csv << '"' << c.name << "\"," << c.scene.specimen.width_over_d << ',' << kProperties[k].result
+          << ',' << c.reference[k] << ',';
+      if (s.count)
+        csv << s.mean << ',' << s.cov << ',' << s.error;
+      else
+        csv << ",,";
+      csv << ',' << s.count << ',' << compute << '\n';
+      jc[kProperties[k].result] = {{"pfc2d", c.reference[k]},
+                                   {"mean", number_or_null(s.mean)},
+                                   {"cov", number_or_null(s.cov)},
+                                   {"relative_error", number_or_null(s.error)},
+                                   {"values", values[k]}};
+      plot[k].label = kProperties[k].label;
+      plot[k].markers = true;
+      if (s.count) {
+        plot[k].x.push_back(double(i + 1));
+        plot[k].y.push_back(100 * s.error);
+      }
+    }
+    for (const std::string& p : problems) table += "  ! " + p + "\n";
+    report["cases"].push_back(jc);
+  }
+  report["properties_outside_10_percent"] = misses;
+  report["runs_not_completed"] = failures;
+  std::string names;
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    names += fmt::format("{}{} = {}", i ? ", " : "", i + 1, cases[i].name);
+  plot.push_back({"+10 %", {0.5, cases.size() + 0.5}, {10.0, 10.0}, false});
+  plot.push_back({"-10 %", {0.5, cases.size() + 0.5}, {-10.0, -10.0}, false});
+  write_svg_plot(a.out_dir + "/parity.svg", plot,
+                 {"rockcal vs PFC2D (thesis): relative error of the mean", "case (" + names + ")",
+                  "(rockcal - PFC2D) / PFC2D [%]", false});
+  std::ofstream(a.out_dir + "/parity.json") << report.dump(2) << "\n";
+  if (a.json) {
+    std::cout << report.dump(2) << "\n";
+  } else {
+    std::cout << fmt::format(
+        "rockcal parity: thesis PFC2D results vs rockcal ({} seeds each, 2D E and nu in the "
+        "elastic regime){}",
+        a.seeds, a.quick ? fmt::format(", QUICK at w/d {:g}", a.quick_width_over_d) : "");
+    std::cout << table;
+    std::cout << fmt::format(
+        "\n{} of {} properties within 10 % of PFC2D; {} runs not completed; {:.0f} s wall. "
+        "Written: {}/parity.csv, parity.json, parity.svg\n",
+        int(cases.size()) * kPropertyCount - misses, int(cases.size()) * kPropertyCount, failures,
+        total_seconds, a.out_dir);
+  }
+  return failures ? 2 : 0;
+}
+
+}  // namespace
+
+void add_parity_command(CLI::App& app) {
+  auto args = std::make_shared<ParityArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "parity", "Run the thesis' published flat-joint cases and compare with its PFC2D results");
+  cmd->add_option("--cases", args->cases_path, "case file (default data/parity/thesis.toml)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--seeds", args->seeds, "random realisations per case (default 3)");
+  cmd->add_flag("--quick", args->quick, "run at a small w/d (a check in minutes)");
+  cmd->add_option("--quick-wd", args->quick_width_over_d, "w/d used by --quick (default 20)");
+  cmd->add_option("--jobs", args->jobs, "runs in parallel (default: one per core)");
+  cmd->add_option("--out", args->out_dir, "output directory for parity.csv/.json/.svg");
+  cmd->add_option("--db", args->db, "run store (default $ROCKCAL_DB or ./rockcal.db)");
+  cmd->add_flag("--no-db", args->no_db, "do not use the run store (always compute)");
+  cmd->add_flag("--json", args->json, "print the report as JSON");
+  cmd->add_flag("--no-progress", args->no_progress, "no progress line");
+  cmd->callback([args]() {
+    const int rc = execute(*args);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace rockcal::cli
