@@ -29,15 +29,19 @@ std::vector<ParityCase> read_parity_cases(const std::string& path) {
     const auto scene = (*t)["scene"].value<std::string>();
     if (c.name.empty() || !scene) throw InputError(where + ": needs name and scene (strings)");
     c.scene = read_scene((dir / *scene).string());
+    // The published values: the case's own [case.pfc2d] table, else the scene's [reference].
+    const SceneReference& sr = c.scene.reference;
+    const double from_scene[kPropertyCount] = {sr.ucs_MPa, sr.ts_MPa, sr.E_GPa, sr.nu};
     const toml::table* ref = (*t)["pfc2d"].as_table();
-    if (!ref) throw InputError(where + ".pfc2d must be a table of the published values");
     for (int k = 0; k < kPropertyCount; ++k) {
-      const auto v = (*ref)[kProperties[k].reference].value<double>();
-      if (!v || !std::isfinite(*v) || *v <= 0)
-        throw InputError(
-            fmt::format("{}.pfc2d.{} must be a positive number", where, kProperties[k].reference));
-      c.reference[k] = *v;
+      const auto v = ref ? (*ref)[kProperties[k].reference].value<double>() : std::nullopt;
+      c.reference[k] = v ? *v : from_scene[k];
+      if (!std::isfinite(c.reference[k]) || c.reference[k] <= 0)
+        throw InputError(fmt::format(
+            "{}: needs a positive published {} in [case.pfc2d] or in the scene's [reference]",
+            where, kProperties[k].reference));
     }
+    if (c.source.empty()) c.source = sr.source;
     cases.push_back(std::move(c));
   }
   return cases;

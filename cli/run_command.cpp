@@ -141,6 +141,32 @@ int execute(const RunArgs& a) {
       report["tension"].contains("TS_MPa"))
     report["UCS_over_TS"] =
         report["ucs"]["UCS_MPa"].get<double>() / report["tension"]["TS_MPa"].get<double>();
+  const SceneReference& ref = scene.reference;
+  if (!ref.source.empty()) {
+    report["reference"] = {{"source", ref.source},
+                           {"UCS_MPa", ref.ucs_MPa},
+                           {"TS_MPa", ref.ts_MPa},
+                           {"E_GPa", ref.E_GPa},
+                           {"nu", ref.nu}};
+    if (!a.json) {
+      // Published values beside rockcal's, with the relative difference.
+      std::cout << "reference (" << ref.source << "):\n";
+      const struct {
+        const char *label, *kind, *name;
+        double value;
+      } rows[] = {{"UCS", "ucs", "UCS_MPa", ref.ucs_MPa},
+                  {"TS", "tension", "TS_MPa", ref.ts_MPa},
+                  {"E", "ucs", "E_GPa", ref.E_GPa},
+                  {"nu", "ucs", "nu", ref.nu}};
+      for (const auto& row : rows) {
+        if (row.value <= 0 || !report.contains(row.kind) || !report[row.kind].contains(row.name))
+          continue;
+        const double mine = report[row.kind][row.name].get<double>();
+        std::cout << fmt::format("  {:<4} reference {:8.4g}   rockcal {:8.4g}   {:+6.1f} %\n",
+                                 row.label, row.value, mine, 100 * (mine - row.value) / row.value);
+      }
+    }
+  }
   if (a.json) {
     std::cout << report.dump(2) << "\n";
   } else if (report["ucs"].contains("particles") || report["tension"].contains("particles")) {

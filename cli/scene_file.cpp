@@ -135,9 +135,10 @@ Scene read_scene(const std::string& path) {
   }
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
-    if (key != "specimen" && key != "flat_joint" && key != "test" && key != "run")
+    if (key != "specimen" && key != "flat_joint" && key != "test" && key != "run" &&
+        key != "reference")
       throw InputError(path + ": unknown table [" + key +
-                       "] (allowed: specimen, flat_joint, test, run)");
+                       "] (allowed: specimen, flat_joint, test, run, reference)");
   }
   auto& sp = s.specimen;
   read_table(root, path, "specimen",
@@ -192,6 +193,19 @@ Scene read_scene(const std::string& path) {
               {"density_scaling", real(rc.density_scaling)},
               {"threads", integer(rc.threads)},
               {"record_cracks", boolean(rc.record_cracks)}});
+  auto& ref = s.reference;
+  read_table(root, path, "reference",
+             {{"source", {[&ref](const toml::node& n, const std::string& w) {
+                 auto v = n.value<std::string>();
+                 if (!v) throw InputError(w + " must be a string");
+                 ref.source = *v;
+               }}},
+              {"ucs_MPa", real(ref.ucs_MPa)},
+              {"ts_MPa", real(ref.ts_MPa)},
+              {"E_GPa", real(ref.E_GPa)},
+              {"nu", real(ref.nu)}});
+  for (double v : {ref.ucs_MPa, ref.ts_MPa, ref.E_GPa, ref.nu})
+    if (v < 0) throw InputError(path + ": [reference] values must be >= 0 (0: not given)");
   validate_scene(s);
   return s;
 }

@@ -9,8 +9,16 @@
 
 namespace rockcal::cli {
 
+// Published results for the scene's micro-parameters (optional [reference] table), printed beside
+// rockcal's so a user sees at once whether they transfer. Not an input: never in the run key.
+struct SceneReference {
+  std::string source;                                 // e.g. "PFC2D, thesis Table 4.3"
+  double ucs_MPa = 0, ts_MPa = 0, E_GPa = 0, nu = 0;  // 0: not given
+};
+
 struct Scene {
   std::string source = "<defaults>";
+  SceneReference reference;
   solver::SpecimenOptions specimen;
   solver::FlatJointOptions flat_joint;
   solver::LoadingOptions loading;

@@ -48,8 +48,9 @@ TEST(Determinism, ThreadCountAndRepetitionDoNotChangeTheResult) {
   EXPECT_EQ(hash(a), hash(c));
   EXPECT_EQ(a.steps, b.steps);
   EXPECT_EQ(b.cracks.size(), std::size_t(b.tensile_cracks + b.shear_cracks));
-  // Pinned: a change of this value means the numbers changed (say why in the commit).
-  EXPECT_EQ(hash(a), 10977235166804790106ull) << "pinned hash; update deliberately";
+  // Pinned: a change of this value means the numbers changed (say why in the commit). Re-pinned
+  // once for the fistPkg-style genesis and platen seating.
+  EXPECT_EQ(hash(a), 14021959979945669882ull) << "pinned hash; update deliberately";
 }
 
 TEST(Determinism, OneThreadWorldsInsideACallersParallelRegionAreUnchanged) {

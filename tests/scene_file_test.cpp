@@ -99,14 +99,17 @@ TEST(ParityCases, ShippedThesisCasesCarryTheirPublishedValues) {
 }
 
 TEST(ParityCases, MissingReferenceIsNamed) {
+  // A scene without [reference] and a case without pfc2d.nu: the missing value is named.
+  const std::string scene = ::testing::TempDir() + "parity_scene.toml";
+  std::ofstream(scene) << "[flat_joint]\nE_star_GPa = 20\n";
   const std::string path = ::testing::TempDir() + "parity_bad.toml";
-  std::ofstream(path) << "[[case]]\nname = \"x\"\nscene = \"" << ROCKCAL_DATA_DIR
-                      << "/scenes/coal.toml\"\npfc2d = { ucs_MPa = 1, ts_MPa = 1, E_GPa = 1 }\n";
+  std::ofstream(path) << "[[case]]\nname = \"x\"\nscene = \"" << scene
+                      << "\"\npfc2d = { ucs_MPa = 1, ts_MPa = 1, E_GPa = 1 }\n";
   try {
     read_parity_cases(path);
     FAIL() << "accepted a case without nu";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("pfc2d.nu"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("published nu"), std::string::npos) << e.what();
   }
 }
 

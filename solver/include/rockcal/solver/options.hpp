@@ -106,7 +106,9 @@ struct LoadingOptions {
   double stop_fraction = 0.8;     // stop when stress falls below this fraction of the peak
   double max_strain = 0.05;       // stop at this axial strain whatever happens
   double grip_fraction = 0.1;     // direct tension: grips are the particles within this*l of an end
-  double sample_strain = 2.0e-5;  // record a curve point every this much axial strain
+  // Record a curve point every this much axial strain; fine enough for >= 20 points in the
+  // elastic window of a weak-bonded rock (coal: crack initiation at 14 % of the peak).
+  double sample_strain = 5.0e-6;
   // E and nu (the calibration values) in the elastic regime: pre-peak points with stress from
   // elastic_low x peak (past the start-up of loading) up to crack initiation (broken elements
   // above crack_initiation_fraction of all elements), and at most elastic_high x peak.
