@@ -15,7 +15,7 @@ option(ROCKCAL_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
 
 # Determinism: no fused multiply-add contraction, so results do not depend on what the compiler
 # chose to fuse (see tests/determinism_test.cpp).
-add_compile_options(-ffp-contract=off -Wall -Wextra -Wpedantic)
+add_compile_options(-ffp-contract=off -fno-math-errno -Wall -Wextra -Wpedantic)
 if(ROCKCAL_WERROR)
   add_compile_options(-Werror)
 endif()

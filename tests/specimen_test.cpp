@@ -60,17 +60,19 @@ TEST(Genesis, PackedToTheMaterialPressureWithoutDeletingGrains) {
   EXPECT_LT(r.coordination_number, 5.6);
   EXPECT_LT(double(r.rattler_count) / double(r.particle_count), 0.01);
   EXPECT_LT(double(r.under_three_bonds_count) / double(r.particle_count), 0.05);
-  EXPECT_NEAR(r.installation_gap / r.rmin, o.installation_gap_ratio, 1e-12);
+  EXPECT_EQ(r.installation_gap, o.installation_gap);  // 0.1 mm (Table 3.3) by default
 }
 
 TEST(Genesis, LargerInstallationGapBondsMorePairsOfTheSamePacking) {
   SpecimenOptions tight = small(12), wide = small(12);
+  tight.installation_gap = wide.installation_gap = 0.0;  // use the ratio g_i / rmin
   tight.installation_gap_ratio = 0.0;
   wide.installation_gap_ratio = 0.5;
   const Specimen a = generate_specimen(tight, FlatJointOptions{}, {});
   const Specimen b = generate_specimen(wide, FlatJointOptions{}, {});
   EXPECT_EQ(a.particles.x, b.particles.x);  // g_i does not change the packing
   EXPECT_GT(b.report.bond_count, a.report.bond_count);
+  EXPECT_NEAR(b.report.installation_gap / b.report.rmin, 0.5, 1e-12);
   // With g_i = 0 only overlapping (touching) pairs are bonded.
   for (std::size_t k = 0; k < a.bonds.size(); ++k) {
     const auto i = a.bonds.first_index[k], j = a.bonds.second_index[k];
