@@ -136,6 +136,7 @@ class World {
   double bond_moment(std::size_t k) const;
 
  private:
+  void flat_joint_kinematics();
   template <bool kLog>
   void flat_joint_forces();
   void linear_forces();
@@ -165,6 +166,12 @@ class World {
     double fx, fy, moment_first, moment_second;
   };
   std::vector<Slot> slots_;
+  // Per flat joint, written by flat_joint_kinematics and read by flat_joint_forces in the same
+  // step: contact frame, lever arms x_c - x_1 and x_c - x_2, relative increments.
+  struct JointKinematics {
+    double nx, ny, a1x, a1y, a2x, a2y, dUn, dUs, dtheta;
+  };
+  std::vector<JointKinematics> kinematics_;
   std::vector<double> wall_fx_, wall_fy_;  // wall loads on particles, zero outside near-lists
   std::vector<std::int32_t> incident_offset_, incident_;  // CSR: slot*2 + (particle is second)
   double max_disp_sq_ = 0.0;
