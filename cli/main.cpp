@@ -11,6 +11,11 @@
 int main(int argc, char** argv) {
   CLI::App app{"rockcal: 2D flat-joint DEM lab tests and micro-parameter calibration"};
   app.require_subcommand(1);
+  app.footer(
+      "Exit status: 0 done; 1 internal or I/O error; 2 a run went unstable or could not be "
+      "measured (status and reason printed, no numbers); 3 input refused (the message names the "
+      "file or flag, the key and the allowed range); 4 a target the relations cannot reach "
+      "(invert: the nearest feasible point is printed).");
   int verbosity = 0;
   bool quiet = false;
   app.add_flag("-v,--verbose", verbosity, "more log output (-v info, -vv debug)");
@@ -31,8 +36,15 @@ int main(int argc, char** argv) {
   rockcal::cli::add_envelope_command(app);
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command's own status (2 unstable, 4 out of range, ...)
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);  // prints the parse error and the usage hint
+    return 3;     // every refusal of input exits 3, CLI11's parse errors included
   } catch (const rockcal::cli::InputError& e) {
     std::cerr << "rockcal: input error: " << e.what() << "\n";
     return 3;
