@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace rockcal::regress {
@@ -105,6 +106,31 @@ TEST(Fit, BadInputIsRefused) {
   EXPECT_THROW(fit("no_such_model", d), std::invalid_argument);
   FitData nan{{{1.0}, {2.0}, {3.0}}, {0.1, NAN, 0.3}};
   EXPECT_THROW(fit("log_linear", nan), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rockcal::regress
+
+namespace rockcal::regress {
+namespace {
+
+TEST(Fit, RefusesXOutsideTheModelsDomainInsteadOfCrashing) {
+  // ln(k*) of a k* <= 0 used to reach the covariance step as NaN and crash there.
+  FitData d{{{1.5}, {2.0}, {-1.0}, {3.0}}, {0.12, 0.16, 0.2, 0.22}};
+  try {
+    fit("log_linear", d);
+    FAIL() << "accepted k_star = -1";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("k_star = -1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("> 0 for log_linear"), std::string::npos) << e.what();
+  }
+  FitData ok{{{1.5}, {2.0}, {2.5}, {3.0}}, {0.12, 0.16, 0.2, 0.22}};
+  FitOptions bad_scale;
+  bad_scale.loss = "huber";
+  bad_scale.loss_scale = -1.0;
+  EXPECT_THROW(fit("log_linear", ok, bad_scale), std::invalid_argument);
+  bad_scale.loss_scale = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(fit("log_linear", ok, bad_scale), std::invalid_argument);
 }
 
 }  // namespace

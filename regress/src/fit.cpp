@@ -57,13 +57,14 @@ struct Residual {
 struct Entry {
   ModelInfo info;
   std::vector<double> initial;
+  bool positive_x = false;  // ln x or x^B: every x must be > 0
   std::function<double(const double*, const double*)> evaluate;
   std::function<ceres::CostFunction*(const double*, double)> cost;
 };
 
 template <class M>
-Entry entry(ModelInfo info, std::vector<double> initial) {
-  return {std::move(info), std::move(initial),
+Entry entry(ModelInfo info, std::vector<double> initial, bool positive_x = false) {
+  return {std::move(info), std::move(initial), positive_x,
           [](const double* c, const double* x) { return M::eval(c, x); },
           [](const double* x, double y) -> ceres::CostFunction* {
             return new ceres::AutoDiffCostFunction<Residual<M>, 1, M::kCoefficients>(
@@ -73,7 +74,8 @@ Entry entry(ModelInfo info, std::vector<double> initial) {
 
 const std::vector<Entry>& registry() {
   static const std::vector<Entry> r = {
-      entry<LogLinear>({"log_linear", "y = a ln(k_star) + b", {"k_star"}, {"a", "b"}}, {0.1, 0.1}),
+      entry<LogLinear>({"log_linear", "y = a ln(k_star) + b", {"k_star"}, {"a", "b"}}, {0.1, 0.1},
+                       true),
       entry<ThesisUcs>({"thesis_ucs",
                         "UCS/c = a k* + b tan(phi_b) + c E*/c + d t/c + e (E* GPa, c and t MPa)",
                         {"k_star", "tan_phi_b", "E_star_over_c", "t_over_c"},
@@ -86,7 +88,7 @@ const std::vector<Entry>& registry() {
                                   {0, 0, 0, 0, 1, 0}),
       entry<DifPower>(
           {"dif_power", "DIF = A (rate/rate_ref)^B + C", {"rate_over_reference"}, {"A", "B", "C"}},
-          {0.02, 1.0, 1.0}),
+          {0.02, 1.0, 1.0}, true),
   };
   return r;
 }
@@ -154,7 +156,16 @@ FitResult fit(const std::string& model, const FitData& data, const FitOptions& o
                                   " needs " + std::to_string(e.info.variables.size()));
     if (!std::isfinite(data.y[i]))
       throw std::invalid_argument("fit: observation " + std::to_string(i) + " is not finite");
+    for (std::size_t v = 0; v < data.x[i].size(); ++v) {
+      const double x = data.x[i][v];
+      if (!std::isfinite(x) || (e.positive_x && !(x > 0.0)))
+        throw std::invalid_argument("fit: row " + std::to_string(i) + ": " + e.info.variables[v] +
+                                    " = " + std::to_string(x) + " must be " +
+                                    (e.positive_x ? "> 0 for " + model : "finite"));
+    }
   }
+  if (!std::isfinite(options.loss_scale) || !(options.loss_scale > 0.0))
+    throw std::invalid_argument("fit: loss scale must be a finite number > 0");
   FitResult out;
   out.model = model;
   out.observations = int(n);
