@@ -3,6 +3,7 @@
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -30,9 +31,9 @@ struct RunArgs {
   std::string name;
   bool json = false;
   bool no_progress = false;
-  std::optional<std::uint64_t> seed;
+  std::optional<std::string> seed;  // parsed strictly: "-1" or "1e20" must not wrap or round
   std::optional<double> width_over_d;
-  std::optional<int> threads;
+  std::optional<std::string> threads;
   std::optional<bool> record_cracks;
   std::string db;
   bool no_db = false;
@@ -65,11 +66,27 @@ double result(const db::RunRecord& rec, const char* name) {
   return it == rec.results.end() ? 0.0 : it->second;
 }
 
+// A non-negative integer flag in [lo, hi], digits only: no sign, exponent or wrap-around.
+std::uint64_t parse_count(const char* flag, const std::string& text, std::uint64_t lo,
+                          std::uint64_t hi) {
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < lo || v > hi)
+    throw InputError(fmt::format("{} = {} must be an integer in [{}, {}]", flag, text, lo, hi));
+  return v;
+}
+
 int execute(const RunArgs& a) {
   Scene scene = a.scene_path.empty() ? Scene{} : read_scene(a.scene_path);
-  if (a.seed) scene.specimen.seed = *a.seed;
-  if (a.width_over_d) scene.specimen.width_over_d = *a.width_over_d;
-  if (a.threads) scene.run.threads = *a.threads;
+  // Flags are checked here, so an error names the flag rather than the scene file.
+  if (a.seed) scene.specimen.seed = parse_count("--seed", *a.seed, 0, std::uint64_t(1) << 63);
+  if (a.width_over_d) {
+    if (!(*a.width_over_d >= 2.0 && *a.width_over_d <= 500.0))
+      throw InputError(
+          fmt::format("--wd = {} is outside the allowed range [2, 500]", *a.width_over_d));
+    scene.specimen.width_over_d = *a.width_over_d;
+  }
+  if (a.threads) scene.run.threads = int(parse_count("--threads", *a.threads, 1, 1024));
   if (a.record_cracks) scene.run.record_cracks = *a.record_cracks;
   scene.run.progress = !a.no_progress && !a.json;
   validate_scene(scene);

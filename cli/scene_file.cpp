@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -36,6 +37,9 @@ Key integer(int& target) {
   return {[&target](const toml::node& n, const std::string& w) {
     auto v = n.value<std::int64_t>();
     if (!v || !n.is_integer()) throw InputError(w + " must be an integer");
+    // Checked before narrowing, so 2^32 + 3 is refused rather than read as 3.
+    if (*v < std::numeric_limits<int>::min() || *v > std::numeric_limits<int>::max())
+      throw InputError(w + " = " + std::to_string(*v) + " does not fit an integer key");
     target = int(*v);
   }};
 }

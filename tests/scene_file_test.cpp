@@ -77,6 +77,9 @@ TEST(SceneFile, OutOfRangeValuesNameKeyAndRange) {
   EXPECT_NE(error_of("[test]\nkind = \"shear\"\n").find("test.kind"), std::string::npos);
   EXPECT_NE(error_of("[specimen]\nporosity = nan\n").find("finite"), std::string::npos);
   EXPECT_NE(error_of("[specimen\n").find(":1:"), std::string::npos);
+  // 2^32 + 3 must not wrap to 3.
+  EXPECT_NE(error_of("[flat_joint]\nelement_count = 4294967299\n").find("does not fit"),
+            std::string::npos);
 }
 
 }  // namespace
