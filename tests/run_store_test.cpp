@@ -247,3 +247,23 @@ TEST(RunStore, NanStandardErrorsSurviveTheRoundTrip) {
 
 }  // namespace
 }  // namespace rockcal::db
+
+namespace rockcal::db {
+namespace {
+
+TEST(RunStore, ReadOnlyFileIsRefusedAtOpenNamingTheFile) {
+  if (geteuid() == 0) GTEST_SKIP() << "root can write a read-only file";
+  const std::string path = temp_db("readonly");
+  { RunStore s(path); }
+  std::filesystem::permissions(path, std::filesystem::perms::owner_read);
+  try {
+    RunStore s(path);
+    FAIL() << "opened a read-only store";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("read-only"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace rockcal::db

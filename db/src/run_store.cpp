@@ -191,6 +191,14 @@ RunStore::RunStore(const std::string& path) : path_(path) {
     throw StoreError(path + ": cannot open the run store: " + msg);
   }
   sqlite3_busy_timeout(db_, 30000);
+  // SQLite opens a file it may not write read-only without complaint and fails only at the first
+  // write, after the work is done: refuse it here, naming the file, before anything runs.
+  if (sqlite3_db_readonly(db_, "main") == 1) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw StoreError(path + ": the run store is read-only (check the file's permissions, or pass "
+                            "another --db); nothing was run");
+  }
   try {
     migrate();
   } catch (...) {
