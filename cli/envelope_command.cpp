@@ -90,9 +90,10 @@ int execute(const EnvelopeArgs& a) {
   for (std::size_t j = 0; j < points.size(); ++j) {
     std::string status = "completed";
     for (const LabRun& run : done[j].runs) {
-      const std::string word = status_word(run.record);
+      const std::string word = run.record.status;
       if (word != "completed") {
-        status = fmt::format("{} {}", kind_name(run.kind), run.record.status);
+        status =
+            fmt::format("{} {}: {}", kind_name(run.kind), run.record.status, run.record.message);
         continue;
       }
       if (run.kind == solver::LabTestKind::kUniaxialCompression) {

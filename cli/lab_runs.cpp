@@ -60,7 +60,7 @@ db::RunRecord to_record(const solver::LabResult& r, const solver::Specimen& sp, 
     c.values.insert(c.values.end(), {double(p.step), p.axial_strain, p.axial_stress / 1e6,
                                      p.lateral_strain, double(p.broken_elements)});
   rec.curves.push_back(std::move(c));
-  if (!r.message.empty()) rec.status += ": " + r.message;
+  rec.message = r.message;
   return rec;
 }
 
@@ -146,10 +146,6 @@ std::optional<double> stored_value(const db::RunRecord& record, const char* name
   auto it = record.results.find(name);
   if (it == record.results.end()) return std::nullopt;
   return it->second;
-}
-
-std::string status_word(const db::RunRecord& record) {
-  return record.status.substr(0, record.status.find(':'));
 }
 
 }  // namespace rockcal::cli

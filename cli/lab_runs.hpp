@@ -44,7 +44,5 @@ std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::st
 
 // A stored result, or nullopt when the run did not measure it.
 std::optional<double> stored_value(const db::RunRecord& record, const char* name);
-// The status word of a stored run (before ": message").
-std::string status_word(const db::RunRecord& record);
 
 }  // namespace rockcal::cli

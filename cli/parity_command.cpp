@@ -121,10 +121,10 @@ int execute(const ParityArgs& a) {
         if (const auto g = stored_value(run.record, "genesis_seconds");
             g && !run.reused && run.kind == solver::LabTestKind::kUniaxialCompression)
           compute += *g;
-        const std::string word = status_word(run.record);
+        const std::string word = run.record.status;
         if (word != "completed")
-          problems.push_back(
-              fmt::format("seed {} {}: {}", job.seed, kind_name(run.kind), run.record.status));
+          problems.push_back(fmt::format("seed {} {}: {}: {}", job.seed, kind_name(run.kind),
+                                         run.record.status, run.record.message));
         for (int k = 0; k < kPropertyCount; ++k) {
           if (kProperties[k].from_ucs != (run.kind == solver::LabTestKind::kUniaxialCompression))
             continue;

@@ -115,15 +115,16 @@ int execute(const RunArgs& a) {
     const std::string stem = a.out_dir + "/" + base + "_" + kind_name(kind);
     nlohmann::json j(rec.results);
     j["status"] = rec.status;
+    if (!rec.message.empty()) j["message"] = rec.message;
     j["run_key"] = run.key;
     j["reused"] = run.reused;
     j["steps"] = rec.steps;
     j["wall_seconds"] = rec.wall_seconds;
     report[kind_name(kind)] = j;
-    const std::string word = status_word(rec);
+    const std::string word = rec.status;
     const bool ok = word == "completed" || word == "strain_limit";
     if (!ok) {
-      spdlog::error("{} test {}", kind_name(kind), rec.status);
+      spdlog::error("{} test {}: {}", kind_name(kind), rec.status, rec.message);
       rc = 2;
       continue;
     }

@@ -267,3 +267,42 @@ TEST(RunStore, ReadOnlyFileIsRefusedAtOpenNamingTheFile) {
 
 }  // namespace
 }  // namespace rockcal::db
+
+namespace rockcal::db {
+namespace {
+
+TEST(RunStore, StatusIsACodeWithTheReasonBesideItAndVersion1RowsAreSplit) {
+  const std::string path = temp_db("status_code");
+  {
+    RunStore store(path);
+    RunRecord r = sample("new");
+    r.status = "no_elastic_regime";
+    r.message = "only 3 curve points";
+    store.insert(r);
+    const auto back = store.find("new");
+    ASSERT_TRUE(back);
+    EXPECT_EQ(back->status, "no_elastic_regime");
+    EXPECT_EQ(back->message, "only 3 curve points");
+  }
+  // A version-1 store kept "code: reason" in one column; opening it splits the old rows.
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  sqlite3_exec(db,
+               "ALTER TABLE runs DROP COLUMN message;"
+               "INSERT INTO runs (key, kind, inputs, seed, code_version, host, status, "
+               "wall_seconds, steps, created_at) VALUES ('old', 'ucs', '', 1, 'v', 'h', "
+               "'unstable: numerical instability: NaN', 1.0, 10, 'then');"
+               "PRAGMA user_version = 1;",
+               nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  RunStore store(path);
+  EXPECT_EQ(store.schema_version(), 2);
+  const auto old = store.find("old");
+  ASSERT_TRUE(old);
+  EXPECT_EQ(old->status, "unstable");
+  EXPECT_EQ(old->message, "numerical instability: NaN");
+  EXPECT_EQ(store.find("new")->status, "no_elastic_regime");
+}
+
+}  // namespace
+}  // namespace rockcal::db

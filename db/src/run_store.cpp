@@ -72,6 +72,14 @@ CREATE TABLE calibrations (
   created_at TEXT NOT NULL
 );
 )sql",
+    // 2: the status is a code word (completed, unstable, no_elastic_regime, ...) and its reason a
+    // separate column, so nothing parses free text back; old "code: reason" rows are split.
+    R"sql(
+ALTER TABLE runs ADD COLUMN message TEXT NOT NULL DEFAULT '';
+UPDATE runs SET message = substr(status, instr(status, ': ') + 2),
+                status = substr(status, 1, instr(status, ': ') - 1)
+  WHERE instr(status, ': ') > 0;
+)sql",
 };
 constexpr int kMigrationCount = sizeof(kMigrations) / sizeof(kMigrations[0]);
 static_assert(kMigrationCount == RunStore::kSchemaVersion);
@@ -196,8 +204,9 @@ RunStore::RunStore(const std::string& path) : path_(path) {
   if (sqlite3_db_readonly(db_, "main") == 1) {
     sqlite3_close(db_);
     db_ = nullptr;
-    throw StoreError(path + ": the run store is read-only (check the file's permissions, or pass "
-                            "another --db); nothing was run");
+    throw StoreError(path +
+                     ": the run store is read-only (check the file's permissions, or pass "
+                     "another --db); nothing was run");
   }
   try {
     migrate();
@@ -288,7 +297,7 @@ long RunStore::run_count() const {
 std::optional<RunRecord> RunStore::find(const std::string& key) const {
   Statement s(db_,
               "SELECT kind, inputs, seed, code_version, host, status, wall_seconds, steps, "
-              "created_at FROM runs WHERE key = ?1");
+              "created_at, message FROM runs WHERE key = ?1");
   s.bind(1, key);
   if (!s.step()) return std::nullopt;
   RunRecord r;
@@ -302,6 +311,7 @@ std::optional<RunRecord> RunStore::find(const std::string& key) const {
   r.wall_seconds = s.real(6);
   r.steps = long(s.integer(7));
   r.created_at = s.text(8);
+  r.message = s.text(9);
   Statement res(db_, "SELECT name, value FROM results WHERE run_key = ?1 ORDER BY name");
   res.bind(1, key);
   while (res.step()) r.results[res.text(0)] = res.real(1);
@@ -327,10 +337,11 @@ bool RunStore::insert(const RunRecord& run) {
     Statement s(
         db_,
         "INSERT INTO runs (key, kind, inputs, seed, code_version, host, status, "
-        "wall_seconds, steps, created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+        "wall_seconds, steps, created_at, message) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, "
+        "?10, ?11)");
     s.bind(1, run.key).bind(2, run.kind).bind(3, run.inputs).bind(4, std::int64_t(run.seed));
     s.bind(5, run.code_version).bind(6, run.host).bind(7, run.status).bind(8, run.wall_seconds);
-    s.bind(9, std::int64_t(run.steps)).bind(10, now_utc());
+    s.bind(9, std::int64_t(run.steps)).bind(10, now_utc()).bind(11, run.message);
     s.step();
     for (const auto& [name, value] : run.results) {
       Statement r(db_, "INSERT INTO results (run_key, name, value) VALUES (?1, ?2, ?3)");

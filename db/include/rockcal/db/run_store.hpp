@@ -33,7 +33,8 @@ struct RunRecord {
   std::uint64_t seed = 0;
   std::string code_version;
   std::string host;
-  std::string status;  // completed, strain_limit, unstable, ...
+  std::string status;   // a code word: completed, strain_limit, unstable, no_elastic_regime, ...
+  std::string message;  // the reason and remedy when not completed (empty otherwise)
   double wall_seconds = 0.0;
   long steps = 0;
   std::string created_at;                 // set by the store
@@ -59,7 +60,7 @@ std::string run_key(const std::string& inputs, std::uint64_t seed, const std::st
 
 class RunStore {
  public:
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
   // $ROCKCAL_DB if set, else rockcal.db in the working directory.
   static std::string default_path();
 
