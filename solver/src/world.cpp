@@ -168,8 +168,8 @@ void World::flat_joint_forces() {
     // Force on piece 2: -F_n n + F_s t (F_n tension positive); moments r x F about each centre.
     const double fx = -r.normal_force * nx + r.shear_force * tx;
     const double fy = -r.normal_force * ny + r.shear_force * ty;
-    slots_[k] = Slot{fx, fy, -r.moment + (q.a1x * -fy - q.a1y * -fx),
-                     r.moment + (q.a2x * fy - q.a2y * fx)};
+    slots_[k] =
+        Slot{fx, fy, -r.moment + (q.a1x * -fy - q.a1y * -fx), r.moment + (q.a2x * fy - q.a2y * fx)};
     // A fully broken interface whose faces separated by more than its length is deleted; the
     // pair then falls back to the linear model at the next rebuild (Potyondy 2012).
     if (r.tensile_breaks + r.shear_breaks > 0 || joints.gap[k] > 2.0 * props.half_length) {
