@@ -10,6 +10,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <vector>
 
 #include "commands.hpp"
 #include "lab_runs.hpp"
@@ -114,8 +115,22 @@ int execute(const RunArgs& a) {
     const db::RunRecord& rec = run.record;
     const std::string stem = a.out_dir + "/" + base + "_" + kind_name(kind);
     nlohmann::json j(rec.results);
+    // The properties a test measures are always present: a number, or null when the run could
+    // not measure it (the status and message say why).
+    const bool ucs = kind == solver::LabTestKind::kUniaxialCompression;
+    for (const char* name : ucs ? std::vector<const char*>{"UCS_MPa", "E_GPa", "nu"}
+                                : std::vector<const char*>{"TS_MPa"})
+      if (!j.contains(name)) j[name] = nullptr;
     j["status"] = rec.status;
     if (!rec.message.empty()) j["message"] = rec.message;
+    if (const auto nu = stored_value(rec, "nu"); nu && !(*nu > 0.0 && *nu < 0.5)) {
+      // Possible for a 2D assembly (-1 < nu < 1) but not for a rock: flagged, not refused.
+      const std::string w = fmt::format(
+          "2D nu = {:.3f} lies outside (0, 0.5), the range of rock; check k* and the structure",
+          *nu);
+      j["warnings"] = {w};
+      if (!a.json) spdlog::warn("{} test: {}", kind_name(kind), w);
+    }
     j["run_key"] = run.key;
     j["reused"] = run.reused;
     j["steps"] = rec.steps;
