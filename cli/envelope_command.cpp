@@ -18,6 +18,7 @@
 
 #include "commands.hpp"
 #include "lab_runs.hpp"
+#include "output_dir.hpp"
 #include "plot.hpp"
 #include "rockcal_version.h"
 #include "scene_file.hpp"
@@ -64,6 +65,7 @@ int execute(const EnvelopeArgs& a) {
   if (a.seeds < 1 || a.seeds > 100) throw InputError("--seeds must be in [1, 100]");
   if (!(a.width_over_d >= 5 && a.width_over_d <= 200)) throw InputError("--wd must be in [5, 200]");
   Scene base = a.scene_path.empty() ? Scene{} : read_scene(a.scene_path);
+  prepare_output_dir("--out", a.out_dir);
   base.specimen.width_over_d = a.width_over_d;
   base.flat_joint.E_star = a.E_star_GPa * 1e9;
   base.flat_joint.tensile_strength = a.t_MPa * 1e6;
@@ -107,7 +109,6 @@ int execute(const EnvelopeArgs& a) {
     points[j].status = status;
   }
 
-  std::filesystem::create_directories(a.out_dir);
   std::ofstream csv(a.out_dir + "/envelope.csv");
   csv << "k_star,c_over_t,phi_b_deg,seed,UCS_MPa,TS_MPa,E_GPa,nu,UCS_over_TS,E_over_E_star,"
          "TS_over_t,status\n";

@@ -18,6 +18,7 @@
 
 #include "commands.hpp"
 #include "lab_runs.hpp"
+#include "output_dir.hpp"
 #include "parity_cases.hpp"
 #include "plot.hpp"
 #include "rockcal_version.h"
@@ -70,6 +71,7 @@ int execute(const ParityArgs& a) {
   if (a.seeds < 1 || a.seeds > 1000) throw InputError("--seeds must be in [1, 1000]");
   if (a.jobs < 0 || a.jobs > 1024) throw InputError("--jobs must be in [0, 1024]");
   std::vector<ParityCase> cases = read_parity_cases(a.cases_path);
+  prepare_output_dir("--out", a.out_dir);
   for (ParityCase& c : cases) {
     if (a.quick) c.scene.specimen.width_over_d = a.quick_width_over_d;
     c.scene.run.threads = 1;  // parallel across runs instead
@@ -102,7 +104,6 @@ int execute(const ParityArgs& a) {
   report["quick"] = a.quick;
   report["code_version"] = ROCKCAL_VERSION;
   report["wall_seconds"] = total_seconds;
-  std::filesystem::create_directories(a.out_dir);
   std::ofstream csv(a.out_dir + "/parity.csv");
   csv << "case,width_over_d,property,pfc2d,rockcal_mean,rockcal_cov,relative_error,runs,"
          "compute_seconds\n";

@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "lab_runs.hpp"
+#include "output_dir.hpp"
 #include "plot.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "rockcal/solver/lab_test.hpp"
@@ -96,9 +97,9 @@ int execute(const RunArgs& a) {
   if (test == "ucs" || test == "both") kinds.push_back(solver::LabTestKind::kUniaxialCompression);
   if (test == "tension" || test == "both") kinds.push_back(solver::LabTestKind::kDirectTension);
 
+  prepare_output_dir("--out", a.out_dir);
   std::optional<db::RunStore> store;
   if (!a.no_db) store.emplace(a.db.empty() ? db::RunStore::default_path() : a.db);
-  std::filesystem::create_directories(a.out_dir);
   const std::string base =
       a.name.empty() ? (a.scene_path.empty() ? std::string("rockcal")
                                              : std::filesystem::path(a.scene_path).stem().string())
