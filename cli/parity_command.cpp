@@ -74,8 +74,6 @@ int execute(const ParityArgs& a) {
   prepare_output_dir("--out", a.out_dir);
   for (ParityCase& c : cases) {
     if (a.quick) c.scene.specimen.width_over_d = a.quick_width_over_d;
-    c.scene.run.threads = 1;  // parallel across runs instead
-    c.scene.run.progress = false;
     validate_scene(c.scene);
   }
   const std::string store_path =

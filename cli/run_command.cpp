@@ -63,9 +63,9 @@ void write_curve(const db::RunRecord& rec, const std::string& stem) {
   }
 }
 
+// A stored result for printing; 0 when the run did not measure it (JSON gives null instead).
 double result(const db::RunRecord& rec, const char* name) {
-  auto it = rec.results.find(name);
-  return it == rec.results.end() ? 0.0 : it->second;
+  return stored_value(rec, name).value_or(0.0);
 }
 
 // A non-negative integer flag in [lo, hi], digits only: no sign, exponent or wrap-around.

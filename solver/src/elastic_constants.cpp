@@ -53,21 +53,12 @@ ElasticConstants elastic_regime_constants(const std::vector<CurvePoint>& curve, 
   const std::size_t peak = peak_index(curve);
   const double top = curve[peak].axial_stress;
   std::size_t end = peak + 1;
-  bool before_cracking = true;
-  for (std::size_t i = 0; i <= peak; ++i) {
-    if (curve[i].broken_elements > crack_initiation_count) {
-      end = i;
-      before_cracking = false;
-      break;
-    }
-    if (curve[i].axial_stress > high * top) {
+  for (std::size_t i = 0; i <= peak; ++i)
+    if (curve[i].broken_elements > crack_initiation_count || curve[i].axial_stress > high * top) {
       end = i;
       break;
     }
-  }
-  ElasticConstants out = fit(curve, 0, end, low * top, high * top);
-  out.before_cracking = before_cracking;
-  return out;
+  return fit(curve, 0, end, low * top, high * top);
 }
 
 ElasticConstants tangent_elastic_constants(const std::vector<CurvePoint>& curve, double low,

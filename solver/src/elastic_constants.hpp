@@ -20,9 +20,8 @@ namespace rockcal::solver {
 struct ElasticConstants {
   double young_modulus = 0.0;
   double poisson_ratio = 0.0;
-  int points = 0;               // curve points in the window
-  double upper_stress = 0.0;    // stress at the window's top [Pa]
-  bool before_cracking = true;  // the window ended at high x peak, not at crack initiation
+  int points = 0;             // curve points in the window
+  double upper_stress = 0.0;  // stress at the window's top [Pa]
 };
 
 ElasticConstants elastic_regime_constants(const std::vector<CurvePoint>& curve, double low,

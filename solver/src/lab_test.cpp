@@ -240,15 +240,17 @@ LabResult run_lab_test(const Specimen& sp, const FlatJointOptions& c, const Load
       res.peak_stress = m.stress;
       res.peak_strain = m.strain;
     }
-    if (m.strain >= next_sample) {
+    auto record = [&] {
       res.curve.push_back(
           {m.strain, m.stress, m.lateral, w.step_count, w.tensile_breaks + w.shear_breaks});
+    };
+    if (m.strain >= next_sample) {
+      record();
       next_sample = m.strain + load.sample_strain;
     }
     if (res.peak_stress > arm_level) armed = true;
     if (armed && m.stress < load.stop_fraction * res.peak_stress) {
-      res.curve.push_back(
-          {m.strain, m.stress, m.lateral, w.step_count, w.tensile_breaks + w.shear_breaks});
+      record();
       res.status = RunStatus::kCompleted;
       break;
     }
@@ -261,9 +263,9 @@ LabResult run_lab_test(const Specimen& sp, const FlatJointOptions& c, const Load
     res.status = RunStatus::kNoPeak;
     res.message = "no load built up before the strain limit; check stiffness and strengths";
   }
-  res.total_elements = long(w.joints.size()) * w.joints.element_count;
   if (usable(res.status) && compression) {
-    const long initiation = long(load.crack_initiation_fraction * double(res.total_elements));
+    const double elements = double(w.joints.size()) * w.joints.element_count;
+    const long initiation = long(load.crack_initiation_fraction * elements);
     const ElasticConstants ec =
         elastic_regime_constants(res.curve, load.elastic_low, load.elastic_high, initiation);
     const ElasticConstants isrm =
@@ -272,7 +274,6 @@ LabResult run_lab_test(const Specimen& sp, const FlatJointOptions& c, const Load
     res.poisson_ratio = ec.poisson_ratio;
     res.elastic_points = ec.points;
     res.elastic_upper_stress = ec.upper_stress;
-    res.elastic_before_cracking = ec.before_cracking;
     if (isrm.points >= 2) {
       res.young_modulus_isrm = isrm.young_modulus;
       res.poisson_ratio_isrm = isrm.poisson_ratio;

@@ -70,11 +70,9 @@ void FlatJointSet::add(std::int32_t i, std::int32_t j, double r_i, double r_j,
 
 namespace {
 
-// Moments about the particle centres of a force (fx, fy) acting on piece 2 at (cx, cy), and of
-// its reaction on piece 1: r x F.
-inline double lever(double cx, double cy, double px, double py, double fx, double fy) {
-  return (cx - px) * fy - (cy - py) * fx;
-}
+// Moment about a particle centre of a force (fx, fy) applied at lever arm (ax, ay) from it:
+// the z component of a x F.
+inline double moment_of(double ax, double ay, double fx, double fy) { return ax * fy - ay * fx; }
 
 }  // namespace
 
@@ -168,8 +166,8 @@ void World::flat_joint_forces() {
     // Force on piece 2: -F_n n + F_s t (F_n tension positive); moments r x F about each centre.
     const double fx = -r.normal_force * nx + r.shear_force * tx;
     const double fy = -r.normal_force * ny + r.shear_force * ty;
-    slots_[k] =
-        Slot{fx, fy, -r.moment + (q.a1x * -fy - q.a1y * -fx), r.moment + (q.a2x * fy - q.a2y * fx)};
+    slots_[k] = Slot{fx, fy, -r.moment + moment_of(q.a1x, q.a1y, -fx, -fy),
+                     r.moment + moment_of(q.a2x, q.a2y, fx, fy)};
     // A fully broken interface whose faces separated by more than its length is deleted; the
     // pair then falls back to the linear model at the next rebuild (Potyondy 2012).
     if (r.tensile_breaks + r.shear_breaks > 0 || joints.gap[k] > 2.0 * props.half_length) {
@@ -241,8 +239,8 @@ void World::linear_forces() {
     if (std::fabs(fs) > limit) fs = std::copysign(limit, fs);
     contacts.shear_force[k] = fs;
     const double fx = fn * nx + fs * tx, fy = fn * ny + fs * ty;  // on piece 2
-    slots_[s] = Slot{fx, fy, lever(cx, cy, p.x[i], p.y[i], -fx, -fy),
-                     lever(cx, cy, p.x[j], p.y[j], fx, fy)};
+    slots_[s] = Slot{fx, fy, moment_of(cx - p.x[i], cy - p.y[i], -fx, -fy),
+                     moment_of(cx - p.x[j], cy - p.y[j], fx, fy)};
   }
 }
 

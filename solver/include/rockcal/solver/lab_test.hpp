@@ -56,13 +56,11 @@ struct LabResult {
   // LoadingOptions::elastic_low and elastic_constants.hpp).
   double young_modulus = 0.0;
   double poisson_ratio = 0.0;
-  int elastic_points = 0;               // curve points in the elastic window
-  double elastic_upper_stress = 0.0;    // top of the elastic window [Pa]
-  bool elastic_before_cracking = true;  // the window ended before crack initiation
+  int elastic_points = 0;             // curve points in the elastic window
+  double elastic_upper_stress = 0.0;  // top of the elastic window [Pa]
   // The ISRM-style tangent over [isrm_low, isrm_high] x peak (extra output; cracked already).
   double young_modulus_isrm = 0.0;
   double poisson_ratio_isrm = 0.0;
-  long total_elements = 0;  // flat-joint elements in the specimen
   std::vector<CurvePoint> curve;
   long tensile_cracks = 0, shear_cracks = 0;
   std::vector<CrackEvent> cracks;  // only when RunControl::record_cracks
