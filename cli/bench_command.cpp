@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "output_dir.hpp"
 #include "rockcal/solver/lab_test.hpp"
 #include "rockcal/solver/specimen.hpp"
 #include "rockcal_version.h"
@@ -47,8 +48,12 @@ Timing time_run(const solver::Specimen& sp, const Scene& scene, int threads) {
 }
 
 int execute(const BenchArgs& a) {
+  if (!(a.width_over_d >= 2 && a.width_over_d <= 500))
+    throw InputError(
+        fmt::format("--wd = {} is outside the allowed range [2, 500]", a.width_over_d));
   Scene scene = a.scene_path.empty() ? Scene{} : read_scene(a.scene_path);
   scene.specimen.width_over_d = a.width_over_d;
+  prepare_output_dir("--csv-dir", a.csv_dir);
   validate_scene(scene);
   const auto g0 = std::chrono::steady_clock::now();
   const solver::Specimen sp =

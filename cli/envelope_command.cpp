@@ -64,6 +64,12 @@ int execute(const EnvelopeArgs& a) {
   check_list(a.phi_b_deg, "--phi-b", 0.0, 89.0);
   if (a.seeds < 1 || a.seeds > 100) throw InputError("--seeds must be in [1, 100]");
   if (!(a.width_over_d >= 5 && a.width_over_d <= 200)) throw InputError("--wd must be in [5, 200]");
+  if (!(a.E_star_GPa > 0 && a.E_star_GPa <= 500))
+    throw InputError(
+        fmt::format("--E-star = {} is outside the allowed range (0, 500] GPa", a.E_star_GPa));
+  if (!(a.t_MPa > 0 && a.t_MPa <= 1e4))
+    throw InputError(fmt::format("--t = {} is outside the allowed range (0, 10000] MPa", a.t_MPa));
+  if (a.jobs < 0 || a.jobs > 1024) throw InputError("--jobs must be in [0, 1024]");
   Scene base = a.scene_path.empty() ? Scene{} : read_scene(a.scene_path);
   prepare_output_dir("--out", a.out_dir);
   base.specimen.width_over_d = a.width_over_d;

@@ -1,15 +1,21 @@
 // `rockcal fit` (a CSV or a stored study) and `rockcal invert` (targets -> micro-parameters).
 #include <spdlog/fmt/fmt.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
 #include <sstream>
 
 #include "commands.hpp"
+#include "input_file.hpp"
+#include "output_dir.hpp"
 #include "plot.hpp"
 #include "regress_files.hpp"
 #include "rockcal/db/run_store.hpp"
@@ -31,11 +37,20 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
+// A CSV cell as a number: the whole cell, so "0.2x" or "1,5" is refused, not read as 0.2 or 1.
+std::optional<double> parse_cell(const std::string& cell) {
+  if (cell.empty()) return std::nullopt;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(cell.c_str(), &end);
+  if (end != cell.c_str() + cell.size() || errno == ERANGE) return std::nullopt;
+  return v;
+}
+
 // Columns of a CSV file with a header row, by name.
 std::vector<std::vector<double>> read_columns(const std::string& path,
                                               const std::vector<std::string>& names) {
-  std::ifstream f(path);
-  if (!f) throw InputError(path + ": cannot read");
+  std::istringstream f(read_input_file(path));
   std::string line;
   if (!std::getline(f, line)) throw InputError(path + ": empty file");
   const auto header = split(line, ',');
@@ -50,18 +65,19 @@ std::vector<std::vector<double>> read_columns(const std::string& path,
   int row = 1;
   while (std::getline(f, line)) {
     ++row;
-    if (line.empty()) continue;
+    if (line.empty() || line == "\r") continue;
     const auto cells = split(line, ',');
+    if (cells.size() != header.size())
+      throw InputError(fmt::format("{}:{}: {} cells, the header has {}", path, row, cells.size(),
+                                   header.size()));
     for (std::size_t c = 0; c < names.size(); ++c) {
-      double v;
-      try {
-        v = std::stod(cells.at(index[c]));
-      } catch (...) {
-        throw InputError(fmt::format("{}:{}: column {} is not a number", path, row, names[c]));
-      }
-      if (!std::isfinite(v))
+      const auto v = parse_cell(cells[index[c]]);
+      if (!v)
+        throw InputError(fmt::format("{}:{}: column {} = \"{}\" is not a number", path, row,
+                                     names[c], cells[index[c]]));
+      if (!std::isfinite(*v))
         throw InputError(fmt::format("{}:{}: column {} is not finite", path, row, names[c]));
-      cols[c].push_back(v);
+      cols[c].push_back(*v);
     }
   }
   return cols;
@@ -97,9 +113,13 @@ void run_fit(const FitArgs& a) {
     cols = read_columns(a.csv, names);
     if (dataset.empty()) dataset = a.csv;
   } else if (!a.study.empty()) {
-    db::RunStore store(a.db.empty() ? db::RunStore::default_path() : a.db);
-    const long id = store.create_study(a.study, "{}");
-    for (const std::string& key : store.study_runs(id)) {
+    const std::string path = a.db.empty() ? db::RunStore::default_path() : a.db;
+    if (!std::filesystem::exists(path))
+      throw InputError("--db " + path + ": no such run store, so no study " + a.study);
+    db::RunStore store(path);
+    const auto id = store.find_study(a.study);
+    if (!id) throw InputError("--study " + a.study + ": no such study in " + path);
+    for (const std::string& key : store.study_runs(*id)) {
       const auto run = store.find(key);
       bool complete = true;
       for (const auto& n : names) complete &= run->results.count(n) > 0;
@@ -107,6 +127,9 @@ void run_fit(const FitArgs& a) {
       for (std::size_t c = 0; c < names.size(); ++c) cols[c].push_back(run->results.at(names[c]));
     }
     if (dataset.empty()) dataset = "study " + a.study;
+    if (cols.back().empty())
+      throw InputError("--study " + a.study + ": no stored run has all of " +
+                       fmt::format("{}", fmt::join(names, ", ")));
   } else {
     throw InputError("give --csv FILE or --study NAME");
   }
@@ -124,9 +147,17 @@ void run_fit(const FitArgs& a) {
   try {
     r = regress::fit(a.model, data, fo);
   } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("fit: ") + e.what());
+    throw InputError(e.what());
   }
-  std::filesystem::create_directories(a.out);
+  if (!r.converged) {
+    // A failed fit writes nothing and stores nothing: its coefficients are not a result.
+    std::cerr << fmt::format("rockcal: fit {} did not converge: {}\n", a.model, r.message);
+    throw CLI::RuntimeError(2);
+  }
+  std::optional<db::RunStore> store;  // opened (and checked) before anything is written
+  if (!a.db.empty() || !a.study.empty())
+    store.emplace(a.db.empty() ? db::RunStore::default_path() : a.db);
+  prepare_output_dir("--out", a.out);
   std::ofstream res(a.out + "/fit_residuals.csv");
   res << "observed,predicted,residual\n";
   for (std::size_t i = 0; i < data.y.size(); ++i)
@@ -138,9 +169,8 @@ void run_fit(const FitArgs& a) {
   write_svg_plot(
       a.out + "/fit.svg", {line, obs},
       {"Fit " + a.model + ": predicted vs observed " + a.y, "observed " + a.y, "predicted", false});
-  if (!a.db.empty() || !a.study.empty()) {
-    db::RunStore store(a.db.empty() ? db::RunStore::default_path() : a.db);
-    store.save_regression(
+  if (store) {
+    store->save_regression(
         {0, a.model, dataset, r.coefficients, r.standard_errors, r.r2, r.aarep, r.observations});
   }
   if (a.json) {
@@ -167,7 +197,7 @@ void run_fit(const FitArgs& a) {
 struct InvertArgs {
   std::string rock, coefficients, method = "nlopt";
   std::vector<std::string> targets;
-  double phi_b = -1.0;
+  std::optional<double> phi_b;
   bool json = false;
 };
 
@@ -178,15 +208,17 @@ void run_invert(const InvertArgs& a) {
     rock = read_rock(a.rock);
     have_target = true;
   }
+  std::set<std::string> given;
   for (const std::string& t : a.targets) {
     const auto kv = split(t, '=');
     if (kv.size() != 2) throw InputError("--targets: expected name=value, got \"" + t + "\"");
-    double v;
-    try {
-      v = std::stod(kv[1]);
-    } catch (...) {
-      throw InputError("--targets: " + kv[0] + " is not a number");
-    }
+    if (!given.insert(kv[0]).second) throw InputError("--targets: " + kv[0] + " is given twice");
+    // Units are fixed (MPa, GPa): "50.8MPa" is refused, not read as 50.8.
+    const auto parsed = parse_cell(kv[1]);
+    if (!parsed)
+      throw InputError("--targets: " + kv[0] + " = \"" + kv[1] +
+                       "\" is not a number (plain numbers: ucs and ts in MPa, E in GPa)");
+    const double v = *parsed;
     if (!std::isfinite(v) || v <= 0)
       throw InputError("--targets: " + kv[0] + " must be a positive finite number");
     if (kv[0] == "ucs")
@@ -207,8 +239,9 @@ void run_invert(const InvertArgs& a) {
   if (!(t.ucs_MPa > 0 && t.ts_MPa > 0 && t.E_GPa > 0 && t.nu > 0))
     throw InputError("all four targets (ucs, ts, E, nu) are needed");
   if (t.nu >= 1.0) throw InputError("--targets: nu must be in (0, 1) (2D Poisson ratio)");
-  const double phi = a.phi_b >= 0 ? a.phi_b : rock.friction_angle_deg;
-  if (!(phi >= 0 && phi < 90)) throw InputError("--phi-b must be in [0, 90) deg");
+  const double phi = a.phi_b ? *a.phi_b : rock.friction_angle_deg;
+  if (!(phi >= 0 && phi < 90))
+    throw InputError(fmt::format("--phi-b = {} is outside the allowed range [0, 90) deg", phi));
   const regress::Relations rel =
       a.coefficients.empty() ? regress::paper_relations() : read_relations(a.coefficients);
   const regress::InversionResult r = a.method == "sequential"

@@ -22,8 +22,11 @@ db::RunRecord to_record(const solver::LabResult& r, const solver::Specimen& sp, 
   rec.wall_seconds = r.wall_seconds;  // the shared specimen's genesis is recorded separately
   rec.steps = r.steps;
   auto& v = rec.results;
-  if (solver::usable(r.status)) {
-    if (r.kind == solver::LabTestKind::kUniaxialCompression) {
+  if (solver::measured(r.status)) {
+    if (r.kind == solver::LabTestKind::kUniaxialCompression &&
+        r.status == solver::RunStatus::kDynamic) {
+      v["UCS_MPa"] = r.peak_stress / 1e6;  // the dynamic strength; E and nu are not measured
+    } else if (r.kind == solver::LabTestKind::kUniaxialCompression) {
       v["UCS_MPa"] = r.peak_stress / 1e6;
       v["E_GPa"] = r.young_modulus / 1e9;
       v["nu"] = r.poisson_ratio;
@@ -35,7 +38,9 @@ db::RunRecord to_record(const solver::LabResult& r, const solver::Specimen& sp, 
       v["TS_MPa"] = r.peak_stress / 1e6;
     }
     v["peak_strain"] = r.peak_strain;
+    v["transit_ratio"] = r.transit_ratio;
   }
+  v["strain_rate_per_s"] = r.strain_rate;
   v["tensile_cracks"] = double(r.tensile_cracks);
   v["shear_cracks"] = double(r.shear_cracks);
   v["particles"] = double(sp.report.particle_count);
@@ -88,17 +93,25 @@ SceneRuns run_scene_tests(const Scene& scene, const std::vector<solver::LabTestK
     keyed.run.progress = false;
     keyed.run.record_cracks = false;
     const std::string inputs = scene_to_toml(keyed);
-    LabRun run{kind,
-               db::run_key(canonical_inputs(keyed), scene.specimen.seed, ROCKCAL_VERSION),
-               {},
-               false,
-               {}};
+    LabRun run{kind,  db::run_key(canonical_inputs(keyed), scene.specimen.seed, ROCKCAL_VERSION),
+               {},    false,
+               false, {}};
     auto compute = [&] {
       run.fresh = solver::run_lab_test(specimen(), scene.flat_joint, loading, scene.run);
       return to_record(*run.fresh, *out.specimen, scene, inputs);
     };
-    run.record = store ? store->fetch_or_run(run.key, compute, &run.reused) : compute();
-    if (!store) run.record.key = run.key;
+    try {
+      run.record =
+          store ? store->fetch_or_run(run.key, compute, &run.reused, &run.raced) : compute();
+    } catch (const solver::GenesisError& e) {
+      // No specimen, so no test: reported with its status, never stored as a run.
+      run.record = {};
+      run.record.kind = kind_name(kind);
+      run.record.seed = scene.specimen.seed;
+      run.record.status = "genesis_failed";
+      run.record.message = e.what();
+    }
+    if (!store || run.record.status == "genesis_failed") run.record.key = run.key;
     out.runs.push_back(std::move(run));
   }
   return out;

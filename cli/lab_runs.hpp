@@ -20,7 +20,8 @@ struct LabRun {
   solver::LabTestKind kind;
   std::string key;
   db::RunRecord record;
-  bool reused = false;
+  bool reused = false;  // found stored, not computed
+  bool raced = false;   // computed, but another process stored the same run first
   std::optional<solver::LabResult> fresh;  // set when computed in this call
 };
 

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "rockcal/db/run_store.hpp"
 #include "scene_file.hpp"
 
 int main(int argc, char** argv) {
@@ -43,8 +44,22 @@ int main(int argc, char** argv) {
   } catch (const CLI::RuntimeError& e) {
     return e.get_exit_code();  // a command's own status (2 unstable, 4 out of range, ...)
   } catch (const CLI::ParseError& e) {
+    // An unknown first word is a mistyped command: name it and list the commands.
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known |= argc > 1 && sub->get_name() == argv[1];
+    }
+    if (argc > 1 && argv[1][0] != '-' && !known) {
+      std::cerr << "rockcal: unknown command \"" << argv[1] << "\" (commands: " << names << ")\n";
+      return 3;
+    }
     app.exit(e);  // prints the parse error and the usage hint
     return 3;     // every refusal of input exits 3, CLI11's parse errors included
+  } catch (const rockcal::db::StoreOpenError& e) {
+    std::cerr << "rockcal: store refused: " << e.what() << "\n";
+    return 3;
   } catch (const rockcal::cli::InputError& e) {
     std::cerr << "rockcal: input error: " << e.what() << "\n";
     return 3;

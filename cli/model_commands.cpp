@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "output_dir.hpp"
 #include "plot.hpp"
 #include "rockcal/regress/rock_models.hpp"
 #include "scene_file.hpp"
@@ -27,15 +28,27 @@ struct Output {
     cmd->add_option("--out", dir, "directory for the CSV and SVG files");
     cmd->add_flag("--json", json, "print the result as JSON");
   }
-  std::string file(const std::string& name) const {
-    std::filesystem::create_directories(dir);
-    return dir + "/" + name;
-  }
+  // Called once every flag has been checked, so a refused input leaves nothing behind.
+  void prepare() const { prepare_output_dir("--out", dir); }
+  std::string file(const std::string& name) const { return dir + "/" + name; }
 };
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw InputError(what);
 }
+
+// A finite flag value in a range: "[lo, hi]", "(lo, hi]", "[lo, hi)" or "(lo, hi)".
+void check_flag(const char* flag, double v, const char* range, double lo, double hi,
+                const char* unit = "") {
+  const bool lo_open = range[0] == '(', hi_open = range[1] == ')';
+  const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  if (!ok)
+    throw InputError(fmt::format("{} = {} is outside the allowed range {}{:g}, {:g}{}{}{}", flag, v,
+                                 range[0], lo, hi, range[1], *unit ? " " : "", unit));
+}
+
+// Tables and curves are capped: a flag must not turn a table into gigabytes.
+constexpr double kMaxRows = 200000;
 
 // --- jaeger -------------------------------------------------------------------------------------
 struct JaegerArgs {
@@ -44,10 +57,12 @@ struct JaegerArgs {
 };
 
 void run_jaeger(const JaegerArgs& a) {
-  require(a.cj > 0, "--cj (joint cohesion, MPa) must be > 0");
-  require(a.phij >= 0 && a.phij < 90, "--phij must be in [0, 90) deg");
-  require(a.ucs > 0, "--ucs (intact UCS, MPa) must be > 0");
-  require(a.step > 0 && a.step <= 45, "--step must be in (0, 45] deg");
+  check_flag("--cj", a.cj, "(]", 0, 1e4, "MPa");
+  check_flag("--phij", a.phij, "[)", 0, 90, "deg");
+  check_flag("--ucs", a.ucs, "(]", 0, 1e4, "MPa");
+  check_flag("--sigma3", a.sigma3, "[]", 0, 1e4, "MPa");
+  check_flag("--step", a.step, "[]", 0.01, 45, "deg");  // at most 9001 rows
+  a.out.prepare();
   const regress::Joint joint{a.cj, a.phij * kDeg};
   // Intact strength under sigma_3 with the intact rock taken as frictionless beyond its UCS.
   const double intact = a.ucs + a.sigma3;
@@ -97,12 +112,27 @@ struct DamageArgs {
 };
 
 void run_damage(const DamageArgs& a) {
-  require(a.E_GPa > 0, "--E must be > 0 GPa");
-  require(a.nu >= 0 && a.nu < 0.5, "--nu must be in [0, 0.5)");
-  require(a.k > 0, "--k (strain parameter) must be > 0");
-  require(a.sigma3 >= 0, "--sigma3 must be >= 0 MPa");
+  check_flag("--E", a.E_GPa, "(]", 0, 1e3, "GPa");
+  check_flag("--nu", a.nu, "[)", 0, 0.5);
+  check_flag("--k", a.k, "(]", 0, 100);
+  check_flag("--sigma3", a.sigma3, "[]", 0, 1e4, "MPa");
+  check_flag("--cj", a.cj, "[]", 0, 1e4, "MPa");
+  check_flag("--phij", a.phij, "[)", 0, 90, "deg");
+  check_flag("--ucs", a.ucs, "(]", 0, 1e4, "MPa");
+  check_flag("--phi", a.phi, "[)", 0, 90, "deg");
+  check_flag("--mi", a.mi, "(]", 0, 100);
+  check_flag("--k-beta", a.k_beta, "(]", 0, 100);
+  check_flag("--kn", a.kn, "[]", 0, 1e6, "GPa/m");
+  check_flag("--ks", a.ks, "[]", 0, 1e6, "GPa/m");
+  check_flag("--spacing", a.spacing, "(]", 0, 1e3, "m");
+  check_flag("--max-strain", a.max_strain, "[]", 0, 1);
   require(a.points >= 10 && a.points <= 100000, "--points must be in [10, 100000]");
-  for (double b : a.betas) require(b >= 0 && b <= 90, "--beta values must be in [0, 90] deg");
+  require(!a.betas.empty() && a.betas.size() <= 91, "--beta takes 1 to 91 angles");
+  require(
+      double(a.points) * double(a.betas.size()) <= kMaxRows,
+      fmt::format("--points x the number of --beta angles must be at most {:g} rows", kMaxRows));
+  for (double b : a.betas) check_flag("--beta", b, "[]", 0, 90, "deg");
+  a.out.prepare();
   regress::DamageInputs base;
   base.young_modulus = a.E_GPa * 1e3;
   base.poisson_ratio = a.nu;
@@ -192,9 +222,20 @@ struct DynamicArgs {
 };
 
 void run_dynamic(const DynamicArgs& a) {
-  require(a.rate_min > 0 && a.rate_max > a.rate_min, "--rate-min/--rate-max: 0 < min < max");
-  require(a.reference > 0, "--reference must be > 0 1/s");
-  require(a.points >= 2 && a.points <= 100000, "--points must be in [2, 100000]");
+  check_flag("--rate-min", a.rate_min, "(]", 0, 1e6, "1/s");
+  check_flag("--rate-max", a.rate_max, "(]", 0, 1e6, "1/s");
+  require(a.rate_max > a.rate_min, "--rate-max must be above --rate-min");
+  check_flag("--reference", a.reference, "(]", 0, 1e6, "1/s");
+  check_flag("--cj", a.cj, "(]", 0, 1e4, "MPa");
+  check_flag("--phij", a.phij, "[)", 0, 90, "deg");
+  check_flag("--ucs", a.ucs, "(]", 0, 1e4, "MPa");
+  check_flag("--A", a.A, "[]", 0, 10);
+  check_flag("--B", a.B, "[]", 0, 10);
+  check_flag("--C", a.C, "[]", 0, 10);
+  require(a.points >= 2 && a.points <= 10000, "--points must be in [2, 10000]");
+  require(!a.betas.empty() && a.betas.size() <= 91, "--beta takes 1 to 91 angles");
+  for (double b : a.betas) check_flag("--beta", b, "[]", 0, 90, "deg");
+  a.out.prepare();
   const regress::DynamicLaw intact{a.A, a.B, a.C, a.reference};
   const regress::Joint joint{a.cj, a.phij * kDeg};
   std::ofstream csv(a.out.file("dynamic.csv"));
@@ -203,7 +244,6 @@ void run_dynamic(const DynamicArgs& a) {
   nlohmann::json rows = nlohmann::json::array();
   if (!a.out.json) std::cout << " beta [deg]   J(beta)       A       B       C   DIF at 10/s\n";
   for (double b : a.betas) {
-    require(b >= 0 && b <= 90, "--beta values must be in [0, 90] deg");
     const regress::DynamicLaw law = regress::jointed_dynamic_law(intact, b * kDeg, joint, a.ucs);
     Series s{fmt::format("beta = {:g} deg", b), {}, {}};
     for (int i = 0; i < a.points; ++i) {

@@ -6,15 +6,12 @@
 #include <cmath>
 #include <filesystem>
 
+#include "input_file.hpp"
+
 namespace rockcal::cli {
 
 std::vector<ParityCase> read_parity_cases(const std::string& path) {
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}: {}", path, e.source().begin.line, e.description()));
-  }
+  const toml::table root = parse_toml_file(path);
   const toml::array* list = root["case"].as_array();
   if (!list || list->empty()) throw InputError(path + ": needs at least one [[case]] table");
   std::vector<ParityCase> cases;

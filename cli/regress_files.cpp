@@ -6,21 +6,14 @@
 #include <set>
 #include <sstream>
 
+#include "input_file.hpp"
 #include "rockcal/regress/fit.hpp"
 #include "scene_file.hpp"
 
 namespace rockcal::cli {
 namespace {
 
-toml::table parse(const std::string& path) {
-  try {
-    return toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream m;
-    m << path << ":" << e.source().begin.line << ": " << e.description();
-    throw InputError(m.str());
-  }
-}
+toml::table parse(const std::string& path) { return parse_toml_file(path); }
 
 void only_keys(const toml::table& t, const std::string& path, const std::string& where,
                const std::set<std::string>& allowed) {

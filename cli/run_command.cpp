@@ -123,6 +123,8 @@ int execute(const RunArgs& a) {
                                 : std::vector<const char*>{"TS_MPa"})
       if (!j.contains(name)) j[name] = nullptr;
     j["status"] = rec.status;
+    // Whether the numbers are a quasi-static lab value or a dynamic response, and at what rate.
+    j["dynamic"] = rec.status == "dynamic";
     if (!rec.message.empty()) j["message"] = rec.message;
     if (const auto nu = stored_value(rec, "nu"); nu && !(*nu > 0.0 && *nu < 0.5)) {
       // Possible for a 2D assembly (-1 < nu < 1) but not for a rock: flagged, not refused.
@@ -134,26 +136,50 @@ int execute(const RunArgs& a) {
     }
     j["run_key"] = run.key;
     j["reused"] = run.reused;
+    if (run.raced) j["raced"] = true;  // computed here; a concurrent writer stored it first
     j["steps"] = rec.steps;
     j["wall_seconds"] = rec.wall_seconds;
     report[kind_name(kind)] = j;
     const std::string word = rec.status;
-    const bool ok = word == "completed" || word == "strain_limit";
+    const bool ok = word == "completed" || word == "strain_limit" || word == "dynamic";
+    if (word == "dynamic" && !a.json) spdlog::warn("{} test: {}", kind_name(kind), rec.message);
     if (!ok) {
       spdlog::error("{} test {}: {}", kind_name(kind), rec.status, rec.message);
       rc = 2;
       continue;
     }
     write_curve(rec, stem);
-    if (run.fresh) {
-      solver::write_specimen_vtk(*done.specimen, *run.fresh, stem + "_specimen.vtk");
+    const std::string vtk = stem + "_specimen.vtk";
+    if (!run.fresh && !std::filesystem::exists(vtk)) {
+      // The store keeps numbers and curves, not particle states: a stored run whose VTK is not in
+      // --out (another folder, or a run killed between commit and write) is recomputed without
+      // storing, which is deterministic, so the picture is of the stored run.
+      spdlog::warn("{}: not in --out for stored run {}; recomputing the run to write it", vtk,
+                   run.key);
+      SceneRuns again = run_scene_tests(scene, {kind}, nullptr);
+      LabRun& redo = again.runs.front();
+      if (redo.fresh) {
+        const auto stored = stored_value(rec, ucs ? "UCS_MPa" : "TS_MPa");
+        const auto now = stored_value(redo.record, ucs ? "UCS_MPa" : "TS_MPa");
+        if (stored != now)
+          spdlog::warn("recomputed run {} differs from the stored one (peak {} vs {} MPa)", run.key,
+                       now.value_or(0.0), stored.value_or(0.0));
+        solver::write_specimen_vtk(*again.specimen, *redo.fresh, vtk);
+        if (scene.run.record_cracks) solver::write_cracks_vtk(*redo.fresh, stem + "_cracks.vtk");
+      }
+    } else if (run.fresh) {
+      solver::write_specimen_vtk(*done.specimen, *run.fresh, vtk);
       if (scene.run.record_cracks) solver::write_cracks_vtk(*run.fresh, stem + "_cracks.vtk");
     }
     if (a.json) continue;
     const std::string origin =
-        run.reused ? fmt::format("stored run {} from {}, not recomputed", run.key, rec.created_at)
-                   : fmt::format("{} steps in {:.1f} s, stored as {}", rec.steps, rec.wall_seconds,
-                                 store ? run.key : std::string("(no store)"));
+        run.reused  ? fmt::format("stored run {} from {}, not recomputed", run.key, rec.created_at)
+        : run.raced ? fmt::format(
+                          "computed here, but another process stored run {} first; its identical "
+                          "result is kept",
+                          run.key)
+                    : fmt::format("{} steps in {:.1f} s, stored as {}", rec.steps, rec.wall_seconds,
+                                  store ? run.key : std::string("(no store)"));
     if (kind == solver::LabTestKind::kUniaxialCompression) {
       std::cout << fmt::format(
           "UCS  = {:8.2f} MPa   E = {:7.2f} GPa   nu = {:.3f}   (2D, elastic regime; ISRM "
@@ -168,11 +194,10 @@ int execute(const RunArgs& a) {
           result(rec, "TS_MPa"), result(rec, "tensile_cracks"), result(rec, "shear_cracks"),
           rec.status, origin);
     }
-    std::cout << "     curve: " << stem << "_curve.csv (.svg)"
-              << (run.fresh ? ", specimen: " + stem + "_specimen.vtk" : std::string()) << "\n";
+    std::cout << "     curve: " << stem << "_curve.csv (.svg), specimen: " << vtk << "\n";
   }
-  if (report.contains("ucs") && report.contains("tension") && report["ucs"].contains("UCS_MPa") &&
-      report["tension"].contains("TS_MPa"))
+  if (report.contains("ucs") && report.contains("tension") &&
+      report["ucs"]["UCS_MPa"].is_number() && report["tension"]["TS_MPa"].is_number())
     report["UCS_over_TS"] =
         report["ucs"]["UCS_MPa"].get<double>() / report["tension"]["TS_MPa"].get<double>();
   const SceneReference& ref = scene.reference;
@@ -193,7 +218,8 @@ int execute(const RunArgs& a) {
                   {"E", "ucs", "E_GPa", ref.E_GPa},
                   {"nu", "ucs", "nu", ref.nu}};
       for (const auto& row : rows) {
-        if (row.value <= 0 || !report.contains(row.kind) || !report[row.kind].contains(row.name))
+        if (row.value <= 0 || !report.contains(row.kind) ||
+            !report[row.kind].value(row.name, nlohmann::json()).is_number())
           continue;
         const double mine = report[row.kind][row.name].get<double>();
         std::cout << fmt::format("  {:<4} reference {:8.4g}   rockcal {:8.4g}   {:+6.1f} %\n",

@@ -10,6 +10,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "input_file.hpp"
+
 namespace rockcal::cli {
 namespace {
 
@@ -53,7 +55,7 @@ Key seed(std::uint64_t& target) {
 Key boolean(bool& target) {
   return {[&target](const toml::node& n, const std::string& w) {
     auto v = n.value<bool>();
-    if (!v) throw InputError(w + " must be true or false");
+    if (!v || !n.is_boolean()) throw InputError(w + " must be true or false");
     target = *v;
   }};
 }
@@ -100,6 +102,7 @@ std::string in_file_terms(const std::string& message) {
       {"flat_joint.cohesion", "flat_joint.cohesion_MPa", 1e-6},
       {"flat_joint.friction_angle", "flat_joint.friction_angle_deg", 180.0 / std::numbers::pi},
       {"test.platen_velocity", "test.platen_velocity_m_s", 1.0},
+      {"test.grip_velocity", "test.grip_velocity_m_s", 1.0},
       {"test.strain_rate", "test.strain_rate_per_s", 1.0},
   };
   for (const Name& n : names) {
@@ -129,14 +132,7 @@ void validate_scene(const Scene& s) {
 Scene read_scene(const std::string& path) {
   Scene s;
   s.source = path;
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream m;
-    m << path << ":" << e.source().begin.line << ": " << e.description();
-    throw InputError(m.str());
-  }
+  const toml::table root = parse_toml_file(path);
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
     if (key != "specimen" && key != "flat_joint" && key != "test" && key != "run" &&
@@ -178,6 +174,7 @@ Scene read_scene(const std::string& path) {
                  kind = *v;
                }}},
               {"platen_velocity_m_s", real(ld.platen_velocity)},
+              {"grip_velocity_m_s", real(ld.grip_velocity)},
               {"strain_rate_per_s", real(ld.strain_rate)},
               {"stop_fraction", real(ld.stop_fraction)},
               {"max_strain", real(ld.max_strain)},
@@ -188,7 +185,8 @@ Scene read_scene(const std::string& path) {
               {"crack_initiation_fraction", real(ld.crack_initiation_fraction)},
               {"elastic_min_points", integer(ld.elastic_min_points)},
               {"isrm_low", real(ld.isrm_low)},
-              {"isrm_high", real(ld.isrm_high)}});
+              {"isrm_high", real(ld.isrm_high)},
+              {"quasi_static_ratio", real(ld.quasi_static_ratio)}});
   if (kind == "tension") ld.kind = solver::LabTestKind::kDirectTension;
   auto& rc = s.run;
   read_table(root, path, "run",
@@ -237,13 +235,14 @@ std::string scene_to_toml(const Scene& s) {
     << "\nwall_E_star_GPa = " << fj.wall_E_star / 1e9 << "\n\n";
   o << "[test]\nkind = \"" << (ld.kind == solver::LabTestKind::kDirectTension ? "tension" : "ucs")
     << "\"\nplaten_velocity_m_s = " << ld.platen_velocity
-    << "\nstrain_rate_per_s = " << ld.strain_rate << "\nstop_fraction = " << ld.stop_fraction
-    << "\nmax_strain = " << ld.max_strain << "\ngrip_fraction = " << ld.grip_fraction
-    << "\nsample_strain = " << ld.sample_strain << "\nelastic_low = " << ld.elastic_low
-    << "\nelastic_high = " << ld.elastic_high
+    << "\ngrip_velocity_m_s = " << ld.grip_velocity << "\nstrain_rate_per_s = " << ld.strain_rate
+    << "\nstop_fraction = " << ld.stop_fraction << "\nmax_strain = " << ld.max_strain
+    << "\ngrip_fraction = " << ld.grip_fraction << "\nsample_strain = " << ld.sample_strain
+    << "\nelastic_low = " << ld.elastic_low << "\nelastic_high = " << ld.elastic_high
     << "\ncrack_initiation_fraction = " << ld.crack_initiation_fraction
     << "\nelastic_min_points = " << ld.elastic_min_points << "\nisrm_low = " << ld.isrm_low
-    << "\nisrm_high = " << ld.isrm_high << "\n\n";
+    << "\nisrm_high = " << ld.isrm_high << "\nquasi_static_ratio = " << ld.quasi_static_ratio
+    << "\n\n";
   o << "[run]\nlocal_damping = " << rc.local_damping << "\ntimestep_safety = " << rc.timestep_safety
     << "\ndensity_scaling = " << rc.density_scaling << "\nthreads = " << rc.threads
     << "\nrecord_cracks = " << (rc.record_cracks ? "true" : "false") << "\n";
@@ -265,14 +264,15 @@ std::string canonical_inputs(const Scene& s) {
     << ' ' << sp.seed << "\ngenesis " << g.cloud_radius_fraction << ' ' << g.expansion_stages << ' '
     << g.stage_steps << ' ' << g.rearrangement_ratio << ' ' << g.rearrangement_step_limit << ' '
     << g.pressure_tolerance << ' ' << g.packing_ratio << ' ' << g.servo_iteration_limit << ' '
-    << g.servo_steps << ' ' << g.servo_max_scale_step << "\nflat_joint " << fj.E_star << ' '
-    << fj.stiffness_ratio << ' ' << fj.tensile_strength << ' ' << fj.cohesion << ' '
-    << fj.friction_angle << ' ' << fj.friction << ' ' << fj.element_count << ' '
+    << g.servo_steps << ' ' << g.servo_max_scale_step << ' ' << g.local_damping << "\nflat_joint "
+    << fj.E_star << ' ' << fj.stiffness_ratio << ' ' << fj.tensile_strength << ' ' << fj.cohesion
+    << ' ' << fj.friction_angle << ' ' << fj.friction << ' ' << fj.element_count << ' '
     << fj.radius_multiplier << ' ' << fj.wall_E_star << "\ntest " << int(ld.kind) << ' '
-    << ld.platen_velocity << ' ' << ld.strain_rate << ' ' << ld.stop_fraction << ' '
-    << ld.max_strain << ' ' << ld.grip_fraction << ' ' << ld.sample_strain << ' ' << ld.elastic_low
-    << ' ' << ld.elastic_high << ' ' << ld.crack_initiation_fraction << ' ' << ld.elastic_min_points
-    << ' ' << ld.isrm_low << ' ' << ld.isrm_high << "\nrun " << rc.local_damping << ' '
+    << ld.platen_velocity << ' ' << ld.grip_velocity << ' ' << ld.strain_rate << ' '
+    << ld.stop_fraction << ' ' << ld.max_strain << ' ' << ld.grip_fraction << ' '
+    << ld.sample_strain << ' ' << ld.elastic_low << ' ' << ld.elastic_high << ' '
+    << ld.crack_initiation_fraction << ' ' << ld.elastic_min_points << ' ' << ld.isrm_low << ' '
+    << ld.isrm_high << ' ' << ld.quasi_static_ratio << "\nrun " << rc.local_damping << ' '
     << rc.timestep_safety << ' ' << rc.density_scaling << ' ' << rc.record_cracks << '\n';
   return o.str();
 }

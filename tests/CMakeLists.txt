@@ -26,3 +26,11 @@ gtest_discover_tests(regress_tests DISCOVERY_TIMEOUT 60)
 add_executable(db_tests run_store_test.cpp)
 target_link_libraries(db_tests PRIVATE rockcal_db GTest::gtest_main)
 gtest_discover_tests(db_tests DISCOVERY_TIMEOUT 60)
+
+# Bad input through the real executable: exit 3, a message naming the input, nothing changed.
+add_executable(refusal_tests refusal_test.cpp)
+target_link_libraries(refusal_tests PRIVATE rockcal_db GTest::gtest_main)
+add_dependencies(refusal_tests rockcal)
+target_compile_definitions(refusal_tests PRIVATE ROCKCAL_EXE="$<TARGET_FILE:rockcal>"
+                           ROCKCAL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(refusal_tests DISCOVERY_TIMEOUT 60)

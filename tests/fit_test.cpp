@@ -114,6 +114,18 @@ TEST(Fit, BadInputIsRefused) {
 namespace rockcal::regress {
 namespace {
 
+TEST(Fit, ConstantVariableIsRefusedNotReportedConverged) {
+  // All k* equal: ln k* carries no information, the Jacobian is rank deficient; the old code
+  // returned the initial guess as "converged" with NaN standard errors.
+  FitData d{{{2.0}, {2.0}, {2.0}, {2.0}}, {0.12, 0.16, 0.2, 0.22}};
+  try {
+    fit("log_linear", d);
+    FAIL() << "accepted a constant k_star";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("k_star is constant"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Fit, RefusesXOutsideTheModelsDomainInsteadOfCrashing) {
   // ln(k*) of a k* <= 0 used to reach the covariance step as NaN and crash there.
   FitData d{{{1.5}, {2.0}, {-1.0}, {3.0}}, {0.12, 0.16, 0.2, 0.22}};
@@ -121,8 +133,9 @@ TEST(Fit, RefusesXOutsideTheModelsDomainInsteadOfCrashing) {
     fit("log_linear", d);
     FAIL() << "accepted k_star = -1";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("k_star = -1"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("> 0 for log_linear"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("k_star must be > 0 for log_linear"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("row 2: -1"), std::string::npos) << e.what();
   }
   FitData ok{{{1.5}, {2.0}, {2.5}, {3.0}}, {0.12, 0.16, 0.2, 0.22}};
   FitOptions bad_scale;

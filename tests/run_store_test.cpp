@@ -108,6 +108,31 @@ TEST(RunStore, StoredRunIsReusedNotRecomputed) {
   EXPECT_EQ(computed, 1);
 }
 
+TEST(RunStore, AWriterThatLosesTheRaceSaysSoAndIsNotReused) {
+  // Two writers compute the same run; the second to commit finds the first's row. It computed,
+  // so it is not "reused"; it raced, and it gets the stored run back.
+  const std::string path = temp_db("race");
+  RunStore first(path), second(path);
+  bool reused = true, raced = true;
+  auto compute_while_other_stores = [&] {
+    bool r1 = false, r2 = false;
+    first.fetch_or_run(
+        "k1", [] { return sample(""); }, &r1, &r2);
+    RunRecord mine = sample("");
+    mine.results["nu"] = 0.3;  // distinguishable from the stored one
+    return mine;
+  };
+  const RunRecord got = second.fetch_or_run("k1", compute_while_other_stores, &reused, &raced);
+  EXPECT_FALSE(reused);
+  EXPECT_TRUE(raced);
+  EXPECT_DOUBLE_EQ(got.results.at("nu"), 0.2);  // the stored run, not the discarded one
+  EXPECT_EQ(second.run_count(), 1);
+  second.fetch_or_run(
+      "k1", [] { return sample(""); }, &reused, &raced);
+  EXPECT_TRUE(reused);
+  EXPECT_FALSE(raced);
+}
+
 TEST(RunStore, FailedWriteLeavesNoPartialRows) {
   const std::string path = temp_db("partial");
   RunStore store(path);

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 namespace rockcal::db {
@@ -191,12 +193,48 @@ std::string RunStore::default_path() {
   return env && *env ? env : "rockcal.db";
 }
 
+namespace {
+
+// Why a store file cannot be opened, in the file system's terms, before SQLite's generic
+// "unable to open database file"; empty when nothing is wrong that can be seen from outside.
+std::string unopenable_reason(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p(path);
+  const auto st = fs::status(p, ec);
+  if (fs::exists(st)) {
+    if (fs::is_directory(st)) return "it is a folder, not a run store file";
+    if (!fs::is_regular_file(st)) return "it is not a regular file";
+    if (::access(path.c_str(), R_OK) != 0) return "the file is not readable (permissions)";
+    return {};
+  }
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir, ec))
+    return "the folder " + dir.string() + " does not exist, so the store cannot be created there";
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    return "the folder " + dir.string() + " is not writable, so the store cannot be created there";
+  return {};
+}
+
+// The first bytes of every SQLite 3 database file.
+bool has_sqlite_header(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  char head[16] = {};
+  f.read(head, sizeof head);
+  if (f.gcount() == 0) return true;  // empty: SQLite makes it a new database
+  return f.gcount() == 16 && std::memcmp(head, "SQLite format 3", 16) == 0;
+}
+
+}  // namespace
+
 RunStore::RunStore(const std::string& path) : path_(path) {
+  if (const std::string why = unopenable_reason(path); !why.empty())
+    throw StoreOpenError(path + ": cannot open the run store: " + why + "; nothing was run");
   if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
       SQLITE_OK) {
     const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
-    throw StoreError(path + ": cannot open the run store: " + msg);
+    throw StoreOpenError(path + ": cannot open the run store: " + msg);
   }
   sqlite3_busy_timeout(db_, 30000);
   // SQLite opens a file it may not write read-only without complaint and fails only at the first
@@ -204,9 +242,9 @@ RunStore::RunStore(const std::string& path) : path_(path) {
   if (sqlite3_db_readonly(db_, "main") == 1) {
     sqlite3_close(db_);
     db_ = nullptr;
-    throw StoreError(path +
-                     ": the run store is read-only (check the file's permissions, or pass "
-                     "another --db); nothing was run");
+    throw StoreOpenError(path +
+                         ": the run store is read-only (check the file's permissions, or pass "
+                         "another --db); nothing was run");
   }
   try {
     migrate();
@@ -259,17 +297,27 @@ void RunStore::migrate() {
     Statement t(db_, "SELECT count(*) FROM sqlite_master");
     if (t.step()) tables = int(t.integer(0));
   } catch (const StoreError& e) {
-    throw StoreError(path_ + " is not a rockcal run store (not a SQLite database: " + e.what() +
-                     ")");
+    // Tell a foreign file from a damaged store: the advice differs, and neither is "delete it".
+    if (!has_sqlite_header(path_))
+      throw StoreOpenError(
+          path_ +
+          " is not a SQLite database (it lacks the SQLite header), so not a rockcal "
+          "run store; it was not changed. Pass another --db");
+    throw StoreOpenError(
+        path_ + " is a SQLite database that cannot be read (" + e.what() +
+        "): the file is damaged or truncated; it was not changed. If it holds runs, "
+        "recover them with `sqlite3 " +
+        path_ + " .recover`");
   }
   const bool fresh = app == 0 && version == 0 && tables == 0;
   if (!fresh && app != kApplicationId)
-    throw StoreError(path_ + " is a SQLite database but not a rockcal run store (application_id " +
-                     std::to_string(app) + "); nothing was changed");
+    throw StoreOpenError(path_ +
+                         " is a SQLite database but not a rockcal run store (application_id " +
+                         std::to_string(app) + "); nothing was changed");
   if (version > kSchemaVersion)
-    throw StoreError(path_ + " has schema version " + std::to_string(version) +
-                     ", newer than this rockcal (" + std::to_string(kSchemaVersion) +
-                     "); upgrade rockcal. Nothing was changed");
+    throw StoreOpenError(path_ + " has schema version " + std::to_string(version) +
+                         ", newer than this rockcal (" + std::to_string(kSchemaVersion) +
+                         "); upgrade rockcal. Nothing was changed");
   exec("PRAGMA journal_mode=WAL");
   exec("PRAGMA foreign_keys=ON");
   exec("PRAGMA synchronous=NORMAL");
@@ -363,11 +411,13 @@ bool RunStore::insert(const RunRecord& run) {
 }
 
 RunRecord RunStore::fetch_or_run(const std::string& key, const std::function<RunRecord()>& compute,
-                                 bool* reused) {
+                                 bool* reused, bool* raced) {
+  if (raced) *raced = false;
   if (auto stored = find(key)) {
     if (reused) *reused = true;
     return *stored;
   }
+  if (reused) *reused = false;
   RunRecord r = compute();
   r.key = key;
   if (r.host.empty()) {
@@ -376,8 +426,15 @@ RunRecord RunStore::fetch_or_run(const std::string& key, const std::function<Run
     r.host = host;
   }
   const bool inserted = insert(r);
-  if (reused) *reused = !inserted;
+  if (raced) *raced = !inserted;
   return *find(key);  // if another process stored it first, theirs is the run
+}
+
+std::optional<long> RunStore::find_study(const std::string& name) const {
+  Statement f(db_, "SELECT id FROM studies WHERE name = ?1");
+  f.bind(1, name);
+  if (f.step()) return long(f.integer(0));
+  return std::nullopt;
 }
 
 long RunStore::create_study(const std::string& name, const std::string& spec) {

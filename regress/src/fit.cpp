@@ -159,10 +159,20 @@ FitResult fit(const std::string& model, const FitData& data, const FitOptions& o
     for (std::size_t v = 0; v < data.x[i].size(); ++v) {
       const double x = data.x[i][v];
       if (!std::isfinite(x) || (e.positive_x && !(x > 0.0)))
-        throw std::invalid_argument("fit: row " + std::to_string(i) + ": " + e.info.variables[v] +
-                                    " = " + std::to_string(x) + " must be " +
-                                    (e.positive_x ? "> 0 for " + model : "finite"));
+        throw std::invalid_argument("fit: " + e.info.variables[v] + " must be " +
+                                    (e.positive_x ? "> 0 for " + model : "finite") + " (row " +
+                                    std::to_string(i) + ": " + std::to_string(x) + ")");
     }
+  }
+  // A variable that never changes cannot separate its coefficient from the others: the
+  // Jacobian is rank deficient and any "fit" just returns the initial guess.
+  for (std::size_t v = 0; v < e.info.variables.size(); ++v) {
+    bool varies = false;
+    for (std::size_t i = 1; i < n && !varies; ++i) varies = data.x[i][v] != data.x[0][v];
+    if (!varies)
+      throw std::invalid_argument("fit: " + e.info.variables[v] + " is constant (" +
+                                  std::to_string(data.x[0][v]) + ") in every row, so model " +
+                                  model + " cannot be fitted; vary it in the data");
   }
   if (!std::isfinite(options.loss_scale) || !(options.loss_scale > 0.0))
     throw std::invalid_argument("fit: loss scale must be a finite number > 0");
@@ -214,6 +224,16 @@ FitResult fit(const std::string& model, const FitData& data, const FitOptions& o
     covariance.GetCovarianceBlock(c.data(), c.data(), cov.data());
     const double s2 = ss / double(n - p);
     for (std::size_t k = 0; k < p; ++k) out.standard_errors[k] = std::sqrt(cov[k * p + k] * s2);
+  }
+  // A fit is converged only if Ceres found a usable solution and the coefficients are determined
+  // (a rank-deficient problem has no covariance: its "solution" is arbitrary).
+  bool determined = true;
+  for (double se : out.standard_errors) determined &= std::isfinite(se);
+  for (double v : out.coefficients) determined &= std::isfinite(v);
+  if (out.converged && !determined) {
+    out.converged = false;
+    out.message =
+        "the coefficients are not determined by the data (singular covariance); " + out.message;
   }
   return out;
 }

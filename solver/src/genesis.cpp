@@ -44,7 +44,13 @@ void zero_velocities(World& w) {
 }
 
 void run_or_throw(World& w, long steps) {
-  if (!w.run(steps)) throw std::runtime_error("specimen genesis failed: " + w.failure_message);
+  // The world's advice names the lab test's controls; genesis cycles with its own (frictionless
+  // packing contacts of specimen.packing_modulus, GenesisOptions::local_damping), so say so.
+  if (!w.run(steps))
+    throw GenesisError("specimen genesis failed while packing (" +
+                       w.failure_message.substr(0, w.failure_message.find(';')) +
+                       "): the grain cloud could not be packed to specimen.material_pressure "
+                       "with specimen.packing_modulus; check those two and specimen.radius_ratio");
 }
 
 // Cycles in blocks of 100 steps until the mechanical ratio is below `ratio` or `limit` steps.
@@ -113,8 +119,6 @@ Specimen generate_specimen(const SpecimenOptions& o, const FlatJointOptions& con
   const double rmax = o.radius_ratio * rmin;
   const double vessel_area = o.width * o.height;
   const double solid_area = (1.0 - o.porosity) * vessel_area;
-  if (solid_area / (std::numbers::pi * rmin * rmin) > 2e6)
-    throw std::invalid_argument("specimen would exceed 2e6 particles; lower specimen.width_over_d");
 
   // 1. Radii for the cloud porosity, scaled slightly (by less than one grain's share) so the
   // cloud's solid area is exact.
@@ -133,6 +137,7 @@ Specimen generate_specimen(const SpecimenOptions& o, const FlatJointOptions& con
   w.control.record_cracks = false;
   w.control.progress = false;
   w.control.density_scaling = 1.0;
+  w.control.local_damping = g.local_damping;
   w.linear = {o.packing_modulus, 1.0, 0.0};  // frictionless packing contacts
   for (double r : radii) {
     const double rs = r * g.cloud_radius_fraction;

@@ -30,11 +30,22 @@ const char* to_string(RunStatus s) {
       return "no_peak";
     case RunStatus::kNoElasticRegime:
       return "no_elastic_regime";
+    case RunStatus::kDynamic:
+      return "dynamic";
+    case RunStatus::kPeakInTransient:
+      return "peak_in_transient";
   }
   return "unknown";
 }
 
 namespace {
+
+template <typename... Args>
+std::string fmt_message(const char* format, Args... args) {
+  char text[512];
+  std::snprintf(text, sizeof text, format, args...);
+  return text;
+}
 
 World make_world(const Specimen& sp, const FlatJointOptions& c, const RunControl& control) {
   World w;
@@ -147,8 +158,9 @@ LabResult run_lab_test(const Specimen& sp, const FlatJointOptions& c, const Load
   World w = make_world(sp, c, control);
   Particles& p = w.particles;
   const double width = sp.options.width;
-  const double velocity =
-      load.strain_rate > 0.0 ? 0.5 * load.strain_rate * sp.options.height : load.platen_velocity;
+  const double velocity = load.strain_rate > 0.0 ? 0.5 * load.strain_rate * sp.options.height
+                          : compression          ? load.platen_velocity
+                                                 : load.grip_velocity;
   w.speed_limit = std::max(100.0, 500.0 * velocity);
 
   // The specimen is the material in its vessel [0, w] x [0, l] (fistPkg "matV").
@@ -214,6 +226,7 @@ LabResult run_lab_test(const Specimen& sp, const FlatJointOptions& c, const Load
 
   Progress progress(control.progress, compression ? "ucs" : "tension");
   double next_sample = 0.0;
+  double peak_time = 0.0;
   bool armed = false;
   res.status = RunStatus::kStrainLimit;
   // Measure every 16 steps, or more often when a step covers much strain (fast loading), so the
@@ -239,6 +252,7 @@ LabResult run_lab_test(const Specimen& sp, const FlatJointOptions& c, const Load
     if (m.stress > res.peak_stress) {
       res.peak_stress = m.stress;
       res.peak_strain = m.strain;
+      peak_time = w.time;
     }
     auto record = [&] {
       res.curve.push_back(
@@ -261,7 +275,27 @@ LabResult run_lab_test(const Specimen& sp, const FlatJointOptions& c, const Load
   }
   if (usable(res.status) && res.peak_stress <= arm_level) {
     res.status = RunStatus::kNoPeak;
-    res.message = "no load built up before the strain limit; check stiffness and strengths";
+    res.message = fmt_message(
+        "no load built up before the strain limit (strain rate %.4g 1/s); check stiffness and "
+        "strengths, and the loading rate",
+        2.0 * velocity / length0);
+  }
+  res.strain_rate = 2.0 * velocity / length0;
+  if (usable(res.status) && res.peak_strain > 0.0 && peak_time > 0.0) {
+    // Quasi-static check: how much of the loading time to the peak one P-wave transit takes.
+    double inertial_mass = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) inertial_mass += 1.0 / p.inv_mass[i];
+    const double bulk_density = inertial_mass / (width * length0);
+    const double wave_speed = std::sqrt(res.peak_stress / res.peak_strain / bulk_density);
+    res.transit_ratio = length0 / wave_speed / peak_time;
+  }
+  if (usable(res.status) && res.transit_ratio > 1.0) {
+    res.status = RunStatus::kPeakInTransient;
+    res.message = fmt_message(
+        "the peak came %.3g s after the start, before one P wave had crossed the specimen "
+        "(transit ratio %.3g > 1, strain rate %.4g 1/s): it is the start-up transient, not a "
+        "strength; lower the loading rate or the density scaling",
+        peak_time, res.transit_ratio, res.strain_rate);
   }
   if (usable(res.status) && compression) {
     const double elements = double(w.joints.size()) * w.joints.element_count;
@@ -294,7 +328,21 @@ LabResult run_lab_test(const Specimen& sp, const FlatJointOptions& c, const Load
       res.message = why;
     }
   }
-  if (!usable(res.status)) {
+  if (usable(res.status) && res.transit_ratio > load.quasi_static_limit()) {
+    res.status = RunStatus::kDynamic;
+    res.message = fmt_message(
+        "dynamic, not quasi-static: strain rate %.4g 1/s; a P wave crosses the specimen in %.3g "
+        "of the time to the peak (quasi-static needs <= %.3g), so the peak includes the "
+        "specimen's inertia; lower the loading rate or the density scaling for a lab value",
+        res.strain_rate, res.transit_ratio, load.quasi_static_limit());
+    // The peak is the dynamic strength at this rate; E and nu are quasi-static constants, and
+    // a curve that includes inertia does not give them.
+    res.young_modulus = res.poisson_ratio = 0.0;
+    res.young_modulus_isrm = res.poisson_ratio_isrm = 0.0;
+    res.elastic_points = 0;
+    res.elastic_upper_stress = 0.0;
+  }
+  if (!measured(res.status)) {
     // An unstable run produces no numbers.
     res.peak_stress = res.peak_strain = res.young_modulus = res.poisson_ratio = 0.0;
   }

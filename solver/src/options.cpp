@@ -1,6 +1,7 @@
 #include "rockcal/solver/options.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 namespace rockcal::solver {
@@ -37,21 +38,42 @@ std::string GenesisOptions::validate() const {
        check("genesis.packing_ratio", packing_ratio, 0.0, 1.0, true),
        check("genesis.servo_iteration_limit", servo_iteration_limit, 1, 100000),
        check("genesis.servo_steps", double(servo_steps), 1, 1e8),
-       check("genesis.servo_max_scale_step", servo_max_scale_step, 0.0, 0.1, true)});
+       check("genesis.servo_max_scale_step", servo_max_scale_step, 0.0, 0.1, true),
+       check("genesis.local_damping", local_damping, 0.1, 0.99)});
 }
 
 std::string SpecimenOptions::validate() const {
-  std::string e = first_error(
-      {check("specimen.width", width, 0.0, 100.0, true),
-       check("specimen.height", height, 0.0, 100.0, true),
-       check("specimen.width_over_d", width_over_d, 2.0, 500.0),
-       check("specimen.radius_ratio", radius_ratio, 1.0, 10.0),
-       check("specimen.porosity", porosity, 0.0, 0.5, true),
-       check("specimen.density", density, 0.0, 1e5, true),
-       check("specimen.material_pressure", material_pressure, 0.0, 1e9, true),
-       check("specimen.packing_modulus", packing_modulus, 1e6, 1e12),
-       check("specimen.installation_gap_ratio", installation_gap_ratio, 0.0, 1.0),
-       check("specimen.installation_gap", installation_gap, 0.0, 0.1 * width), genesis.validate()});
+  std::string e = first_error({check("specimen.width", width, 0.0, 100.0, true),
+                               check("specimen.height", height, 0.0, 100.0, true)});
+  // A specimen is a lab sample: an aspect ratio outside [0.2, 20] is a typo (checked first, as
+  // the other limits scale with the width).
+  if (e.empty() && !(height / width >= 0.2 && height / width <= 20.0)) {
+    std::ostringstream m;
+    m << "specimen.height / specimen.width = " << height / width
+      << " is outside the allowed range [0.2, 20]";
+    e = m.str();
+  }
+  if (!e.empty()) return e;
+  e = first_error({check("specimen.width_over_d", width_over_d, 2.0, 500.0),
+                   check("specimen.radius_ratio", radius_ratio, 1.0, 10.0),
+                   check("specimen.porosity", porosity, 0.0, 0.5, true),
+                   check("specimen.density", density, 0.0, 1e5, true),
+                   check("specimen.material_pressure", material_pressure, 0.0, 1e9, true),
+                   check("specimen.packing_modulus", packing_modulus, 1e6, 1e12),
+                   check("specimen.installation_gap_ratio", installation_gap_ratio, 0.0, 1.0),
+                   check("specimen.installation_gap", installation_gap, 0.0, 0.1 * width),
+                   genesis.validate()});
+  // The grain count (from w/d and the aspect ratio) must fit in memory and in a run of hours.
+  if (e.empty()) {
+    const double d = width / width_over_d;
+    const double grains = (1.0 - porosity) * width * height / (0.25 * 3.14159265358979 * d * d);
+    if (grains > 2e6) {
+      std::ostringstream m;
+      m << "specimen would hold about " << std::uint64_t(grains)
+        << " grains (at most 2000000): lower specimen.width_over_d or the height / width ratio";
+      e = m.str();
+    }
+  }
   // Packing deeper than a tenth of the packing modulus would overlap grains by more than their
   // size allows the small-overlap contact law to describe.
   if (e.empty() && material_pressure > 0.1 * packing_modulus)
@@ -60,16 +82,17 @@ std::string SpecimenOptions::validate() const {
 }
 
 std::string FlatJointOptions::validate() const {
-  return first_error({check("flat_joint.E_star", E_star, 0.0, 1e13, true),
+  // E* above 500 GPa (stiffer than any mineral; tungsten carbide is ~600) is a unit slip.
+  return first_error({check("flat_joint.E_star", E_star, 0.0, 5e11, true),
                       check("flat_joint.stiffness_ratio", stiffness_ratio, 0.1, 100.0),
-                      check("flat_joint.tensile_strength", tensile_strength, 0.0, 1e10),
-                      check("flat_joint.cohesion", cohesion, 0.0, 1e10),
+                      check("flat_joint.tensile_strength", tensile_strength, 0.0, 1e10, true),
+                      check("flat_joint.cohesion", cohesion, 0.0, 1e10, true),
                       check("flat_joint.friction_angle", friction_angle, 0.0,
                             89.0 * 3.14159265358979323846 / 180.0),
                       check("flat_joint.friction", friction, 0.0, 10.0),
                       check("flat_joint.element_count", element_count, 1, 32),
                       check("flat_joint.radius_multiplier", radius_multiplier, 1e-3, 1.0),
-                      check("flat_joint.wall_E_star", wall_E_star, 0.0, 1e13)});
+                      check("flat_joint.wall_E_star", wall_E_star, 0.0, 5e11)});
 }
 
 std::string RunControl::validate() const {
@@ -92,7 +115,9 @@ std::string LoadingOptions::validate() const {
                    check("test.crack_initiation_fraction", crack_initiation_fraction, 0.0, 1.0),
                    check("test.elastic_min_points", elastic_min_points, 2, 100000),
                    check("test.isrm_low", isrm_low, 0.0, 1.0, true),
-                   check("test.isrm_high", isrm_high, 0.0, 1.0, true)});
+                   check("test.isrm_high", isrm_high, 0.0, 1.0, true),
+                   check("test.quasi_static_ratio", quasi_static_ratio, 0.0, 1.0),
+                   check("test.grip_velocity", grip_velocity, 0.0, 100.0, true)});
   if (e.empty() && elastic_low >= elastic_high)
     e = "test.elastic_low must be below test.elastic_high";
   if (e.empty() && isrm_low >= isrm_high) e = "test.isrm_low must be below test.isrm_high";

@@ -19,6 +19,11 @@ namespace rockcal::db {
 struct StoreError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// The file given as a store cannot be used as one (missing folder, a folder, not a store, damaged,
+// read-only): a refusal of input, raised at open before any work.
+struct StoreOpenError : StoreError {
+  using StoreError::StoreError;
+};
 
 struct Curve {
   std::string name;
@@ -79,9 +84,13 @@ class RunStore {
   // Stores the run with its results and curves in one transaction; false if the key is already
   // stored (the stored run is kept). Throws StoreError (and stores nothing) on failure.
   bool insert(const RunRecord& run);
-  // The stored run for key, or compute(), stored and returned. reused tells which.
+  // The stored run for key, or compute(), stored and returned. reused: the run was found stored
+  // and not computed. raced: computed here, but another process stored the same key meanwhile;
+  // the stored run (same inputs, seed and code, so the same numbers) is returned.
   RunRecord fetch_or_run(const std::string& key, const std::function<RunRecord()>& compute,
-                         bool* reused = nullptr);
+                         bool* reused = nullptr, bool* raced = nullptr);
+  // The study's id, or nullopt when no study has that name (nothing is created).
+  std::optional<long> find_study(const std::string& name) const;
 
   long create_study(const std::string& name, const std::string& spec);  // existing id if present
   void add_to_study(long study_id, const std::string& run_key);

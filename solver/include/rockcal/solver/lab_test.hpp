@@ -20,11 +20,21 @@ enum class RunStatus {
   // The curve has too few points before crack initiation to measure E and nu, or they came out
   // physically impossible (E <= 0, 2D nu outside (-1, 1)): nothing is reported.
   kNoElasticRegime,
+  // The quasi-static check failed (transit_ratio > LoadingOptions::quasi_static_ratio): the
+  // numbers are measured but include the specimen's inertia, a dynamic response at the stated
+  // strain rate. Never a calibration value.
+  kDynamic,
+  // The peak came before one P wave had crossed the specimen (transit_ratio > 1): it is the
+  // start-up transient, not a strength. Nothing is reported.
+  kPeakInTransient,
 };
 const char* to_string(RunStatus status);
+// A quasi-static material response: the values to calibrate and fit on.
 inline bool usable(RunStatus s) {
   return s == RunStatus::kCompleted || s == RunStatus::kStrainLimit;
 }
+// Measured numbers exist (usable, or a dynamic response reported as such).
+inline bool measured(RunStatus s) { return usable(s) || s == RunStatus::kDynamic; }
 
 enum class CrackMode : std::uint8_t { kTension = 1, kShear = 2 };
 
@@ -52,6 +62,12 @@ struct LabResult {
   std::string message;       // reason and remedy when not usable
   double peak_stress = 0.0;  // UCS or TS [Pa]
   double peak_strain = 0.0;
+  // Loading rate and the quasi-static check. strain_rate is the applied axial strain rate
+  // (2 V / l). transit_ratio = (l / c) / t_peak: the time a P wave takes to cross the specimen,
+  // c = sqrt(E_sec / rho) with the secant modulus at the peak and the inertial (density-scaled)
+  // bulk density, over the loading time to the peak. 0 when no peak was measured.
+  double strain_rate = 0.0;
+  double transit_ratio = 0.0;
   // 2D E [Pa] and nu in the elastic regime, before crack initiation (UCS only; see
   // LoadingOptions::elastic_low and elastic_constants.hpp).
   double young_modulus = 0.0;

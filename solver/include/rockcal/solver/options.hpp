@@ -37,6 +37,9 @@ struct GenesisOptions {
   int servo_iteration_limit = 60;
   long servo_steps = 1500;
   double servo_max_scale_step = 2.5e-3;
+  // Genesis cycles with its own local damping (PFC's default, 0.7), whatever the lab test uses:
+  // packing is a quasi-static procedure, and an undamped packing never settles.
+  double local_damping = 0.7;
   std::string validate() const;
 };
 
@@ -101,11 +104,16 @@ enum class LabTestKind { kUniaxialCompression, kDirectTension };
 
 struct LoadingOptions {
   LabTestKind kind = LabTestKind::kUniaxialCompression;
-  double platen_velocity = 0.02;  // V [m/s] each platen/grip; ignored when strain_rate > 0
-  double strain_rate = 0.0;       // [1/s] total; each platen/grip moves at strain_rate*l/2
-  double stop_fraction = 0.8;     // stop when stress falls below this fraction of the peak
-  double max_strain = 0.05;       // stop at this axial strain whatever happens
-  double grip_fraction = 0.1;     // direct tension: grips are the particles within this*l of an end
+  double platen_velocity = 0.02;  // V [m/s] each UCS platen; ignored when strain_rate > 0
+  // V [m/s] each direct-tension grip; ignored when strain_rate > 0. Slower than the platens: a
+  // tension peak comes at a strain ~10x smaller, so at 0.02 m/s a weak rock (coal) fails after
+  // ~4 wave transits and fails the quasi-static check; 0.005 m/s keeps >= 10
+  // (docs/quasi_static.md).
+  double grip_velocity = 0.005;
+  double strain_rate = 0.0;    // [1/s] total; each platen/grip moves at strain_rate*l/2
+  double stop_fraction = 0.8;  // stop when stress falls below this fraction of the peak
+  double max_strain = 0.05;    // stop at this axial strain whatever happens
+  double grip_fraction = 0.1;  // direct tension: grips are the particles within this*l of an end
   // Record a curve point every this much axial strain; fine enough for >= 20 points in the
   // elastic window of a weak-bonded rock (coal: crack initiation at 14 % of the peak).
   double sample_strain = 5.0e-6;
@@ -119,6 +127,17 @@ struct LoadingOptions {
   // ISRM-style tangent over [isrm_low, isrm_high] x peak, reported as extra outputs.
   double isrm_low = 0.4;
   double isrm_high = 0.6;
+  // Quasi-static check: a P wave crosses the specimen in transit_ratio x the time to the peak
+  // (lab_test.hpp). Above quasi_static_ratio the inertia of the specimen is part of its peak and
+  // the run is reported "dynamic"; above 1 the peak came before the load had crossed the
+  // specimen once, and is not a peak of the material ("peak_in_transient").
+  // 0 picks the measured default of the test: 0.02 for UCS (its peak rises ~5 % by R = 0.02 on
+  // Hawkesbury sandstone), 0.1 for direct tension (TS within ~2 % at R <= 0.07).
+  double quasi_static_ratio = 0.0;
+  double quasi_static_limit() const {
+    if (quasi_static_ratio > 0.0) return quasi_static_ratio;
+    return kind == LabTestKind::kUniaxialCompression ? 0.02 : 0.1;
+  }
   std::string validate() const;
 };
 

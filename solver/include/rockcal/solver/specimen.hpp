@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -49,7 +50,10 @@ struct Specimen {
 // scaling, stress-free flat joints at every pair within the installation gap, vessel removed.
 // Same options, same seed:
 // the same specimen bit for bit. Throws std::invalid_argument on invalid options and
-// std::runtime_error when packing fails.
+// GenesisError when packing fails.
+struct GenesisError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 Specimen generate_specimen(const SpecimenOptions& options, const FlatJointOptions& contacts,
                            const RunControl& control);
 

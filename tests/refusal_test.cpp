@@ -1,0 +1,272 @@
+// Bad input, command by command: every refusal exits 3 with a message naming the flag or the
+// file and key, and leaves the run store and --out exactly as they were (no new file either).
+// Each case runs the real rockcal executable in a fresh folder holding a store with one run.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "rockcal/db/run_store.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Refusal {
+  const char* name;
+  const char* args;             // {db} store, {out} output folder, {in} the case's input file,
+                                // {dir} the case folder, {data} the shipped data folder
+  const char* fragment;         // must appear in stdout + stderr
+  const char* input = nullptr;  // contents of {in}
+  int exit_code = 3;
+};
+
+const char* const kScene = "[specimen]\nwidth_over_d = 8.0\n";
+
+// clang-format off
+const Refusal kCases[] = {
+  // rockcal itself
+  {"no_subcommand", "", "subcommand"},
+  {"unknown_subcommand", "calibrat", "calibrat"},
+  {"unknown_flag", "run --bogus", "--bogus"},
+  // run: flags
+  {"run_wd_zero", "run --wd 0", "--wd"},
+  {"run_wd_nan", "run --wd nan", "--wd"},
+  {"run_wd_text", "run --wd ten", "--wd"},
+  {"run_threads_zero", "run --threads 0", "--threads"},
+  {"run_threads_wrap", "run --threads 4294967297", "--threads"},
+  {"run_seed_negative", "run --seed -1", "--seed"},
+  {"run_seed_exponent", "run --seed 1e20", "--seed"},
+  {"run_seed_too_big", "run --seed 18446744073709551616", "--seed"},
+  {"run_test_unknown", "run --test shear", "--test"},
+  {"run_cracks_not_bool", "run --cracks maybe", "--cracks"},
+  {"run_out_is_a_file", "run --scene {in} --out {in}", "--out", kScene},
+  {"run_out_in_missing_tree", "run --scene {in} --out {in}/sub", "--out", kScene},
+  // run: the store
+  {"run_db_folder_missing", "run --scene {in} --db {dir}/no/such/store.db", "does not exist", kScene},
+  {"run_db_is_a_folder", "run --scene {in} --db {out}", "is a folder", kScene},
+  {"run_db_not_sqlite", "run --db {in}", "not a SQLite database", "this is not a database\n"},
+  {"run_db_damaged", "run --db {in}", "damaged", "SQLite format 3\0garbage garbage garbage garbage"},
+  // run: the scene file
+  {"scene_missing", "run --scene {dir}/missing.toml", "missing.toml"},
+  {"scene_dev_zero", "run --scene /dev/zero", "/dev/zero"},
+  {"scene_folder", "run --scene {out}", "out"},
+  {"scene_syntax", "run --scene {in}", "in.toml:2", "[specimen]\nwidth_mm = = 3\n"},
+  {"scene_unknown_table", "run --scene {in}", "unknown table [solver]", "[solver]\nx = 1\n"},
+  {"scene_unknown_key", "run --scene {in}", "specimen.widht_mm", "[specimen]\nwidht_mm = 54.0\n"},
+  {"scene_wrong_type", "run --scene {in}", "flat_joint.E_star_GPa must be a number", "[flat_joint]\nE_star_GPa = \"11\"\n"},
+  {"scene_nan", "run --scene {in}", "flat_joint.cohesion_MPa must be a finite", "[flat_joint]\ncohesion_MPa = nan\n"},
+  {"scene_width_tiny", "run --scene {in}", "specimen.height / specimen.width", "[specimen]\nwidth_mm = 1e-6\n"},
+  {"scene_width_negative", "run --scene {in}", "specimen.width_mm = -54", "[specimen]\nwidth_mm = -54.0\n"},
+  {"scene_too_many_grains", "run --scene {in}", "at most 2000000", "[specimen]\nwidth_over_d = 500.0\nheight_mm = 540.0\nwidth_mm = 54.0\n"},
+  {"scene_wd_small", "run --scene {in}", "specimen.width_over_d", "[specimen]\nwidth_over_d = 1.0\n"},
+  {"scene_porosity", "run --scene {in}", "specimen.porosity", "[specimen]\nporosity = 0.7\n"},
+  {"scene_radius_ratio", "run --scene {in}", "specimen.radius_ratio", "[specimen]\nradius_ratio = 0.5\n"},
+  {"scene_seed_negative", "run --scene {in}", "specimen.seed must be a non-negative", "[specimen]\nseed = -3\n"},
+  {"scene_seed_fraction", "run --scene {in}", "specimen.seed", "[specimen]\nseed = 1.5\n"},
+  {"scene_gap_too_big", "run --scene {in}", "specimen.installation_gap_mm", "[specimen]\ninstallation_gap_mm = 50.0\n"},
+  {"scene_pressure_vs_modulus", "run --scene {in}", "material_pressure", "[specimen]\nmaterial_pressure_MPa = 900.0\n"},
+  {"scene_element_count_wrap", "run --scene {in}", "flat_joint.element_count", "[flat_joint]\nelement_count = 4294967299\n"},
+  {"scene_element_count_zero", "run --scene {in}", "flat_joint.element_count", "[flat_joint]\nelement_count = 0\n"},
+  {"scene_E_star_huge", "run --scene {in}", "flat_joint.E_star_GPa = 1000", "[flat_joint]\nE_star_GPa = 1000.0\n"},
+  {"scene_wall_E_star_huge", "run --scene {in}", "flat_joint.wall_E_star_GPa = 9999", "[flat_joint]\nwall_E_star_GPa = 9999.0\n"},
+  {"scene_E_star_negative", "run --scene {in}", "flat_joint.E_star_GPa = -1", "[flat_joint]\nE_star_GPa = -1.0\n"},
+  {"scene_kstar_zero", "run --scene {in}", "flat_joint.stiffness_ratio", "[flat_joint]\nstiffness_ratio = 0.0\n"},
+  {"scene_strength_zero", "run --scene {in}", "flat_joint.tensile_strength_MPa = 0", "[flat_joint]\ntensile_strength_MPa = 0.0\n"},
+  {"scene_friction_angle", "run --scene {in}", "flat_joint.friction_angle_deg", "[flat_joint]\nfriction_angle_deg = 95.0\n"},
+  {"scene_velocity_huge", "run --scene {in}", "test.platen_velocity_m_s", "[test]\nplaten_velocity_m_s = 1000.0\n"},
+  {"scene_strain_rate_huge", "run --scene {in}", "test.strain_rate_per_s", "[test]\nstrain_rate_per_s = 1e5\n"},
+  {"scene_kind", "run --scene {in}", "test.kind must be", "[test]\nkind = \"shear\"\n"},
+  {"scene_stop_fraction", "run --scene {in}", "test.stop_fraction", "[test]\nstop_fraction = 1.5\n"},
+  {"scene_elastic_window", "run --scene {in}", "elastic_low must be below", "[test]\nelastic_low = 0.6\n"},
+  {"scene_quasi_static_ratio", "run --scene {in}", "test.quasi_static_ratio", "[test]\nquasi_static_ratio = 2.0\n"},
+  {"scene_damping", "run --scene {in}", "run.local_damping", "[run]\nlocal_damping = 1.5\n"},
+  {"scene_density_scaling", "run --scene {in}", "run.density_scaling", "[run]\ndensity_scaling = 0.5\n"},
+  {"scene_timestep_safety", "run --scene {in}", "run.timestep_safety", "[run]\ntimestep_safety = 2.0\n"},
+  {"scene_threads_wrap", "run --scene {in}", "run.threads", "[run]\nthreads = 4294967297\n"},
+  {"scene_record_cracks", "run --scene {in}", "run.record_cracks must be true or false", "[run]\nrecord_cracks = 1\n"},
+  {"scene_reference_negative", "run --scene {in}", "[reference]", "[reference]\nucs_MPa = -1.0\n"},
+  // bench
+  {"bench_threads_zero", "bench --threads 0", "--threads"},
+  {"bench_wd", "bench --wd 1", "--wd"},
+  {"bench_repeat", "bench --repeat 0", "--repeat"},
+  {"bench_scene_dev_zero", "bench --scene /dev/zero", "/dev/zero"},
+  {"bench_csv_dir_file", "bench --csv-dir {in}", "--csv-dir", "x\n"},
+  // jaeger
+  {"jaeger_ucs_inf", "jaeger --ucs inf --out {out}", "--ucs"},
+  {"jaeger_sigma3_nan", "jaeger --sigma3 nan --out {out}", "--sigma3"},
+  {"jaeger_step_tiny", "jaeger --step 1e-9 --out {out}", "--step"},
+  {"jaeger_cj_negative", "jaeger --cj -1 --out {out}", "--cj"},
+  {"jaeger_phij_90", "jaeger --phij 90 --out {out}", "--phij"},
+  {"jaeger_out_file", "jaeger --out {in}", "--out", "x\n"},
+  // damage
+  {"damage_spacing_negative", "damage --spacing -1 --out {out}", "--spacing"},
+  {"damage_nu_half", "damage --nu 0.5 --out {out}", "--nu"},
+  {"damage_E_zero", "damage --E 0 --out {out}", "--E"},
+  {"damage_points_few", "damage --points 5 --out {out}", "--points"},
+  {"damage_beta_100", "damage --beta 100 --out {out}", "--beta"},
+  {"damage_k_nan", "damage --k nan --out {out}", "--k"},
+  {"damage_criterion", "damage --criterion mohr --out {out}", "--criterion"},
+  {"damage_mi_negative", "damage --mi -1 --criterion hoek-brown --out {out}", "--mi"},
+  {"damage_kn_negative", "damage --kn -1 --out {out}", "--kn"},
+  {"damage_max_strain", "damage --max-strain 2 --out {out}", "--max-strain"},
+  {"damage_rows_cap", "damage --points 100000 --beta 0,10,20,30,40,50,60,70,80,90 --out {out}", "rows"},
+  // dynamic
+  {"dynamic_rate_min_zero", "dynamic --rate-min 0 --out {out}", "--rate-min"},
+  {"dynamic_rate_max_huge", "dynamic --rate-max 1e9 --out {out}", "--rate-max"},
+  {"dynamic_points_float", "dynamic --points 1e9 --out {out}", "--points"},
+  {"dynamic_beta_negative", "dynamic --beta -5 --out {out}", "--beta"},
+  {"dynamic_A_nan", "dynamic --A nan --out {out}", "--A"},
+  {"dynamic_reference_negative", "dynamic --reference -1 --out {out}", "--reference"},
+  // fit
+  {"fit_log_x_nonpositive", "fit --csv {in} --y nu --out {out}", "k_star must be > 0 for log_linear", "k_star,nu\n0,0.2\n1,0.25\n2,0.3\n"},
+  {"fit_loss_scale_nan", "fit --csv {in} --y nu --loss huber --loss-scale nan --out {out}", "loss scale", "k_star,nu\n1,0.2\n2,0.25\n3,0.3\n"},
+  {"fit_loss_scale_negative", "fit --csv {in} --y nu --loss huber --loss-scale -1 --out {out}", "loss scale", "k_star,nu\n1,0.2\n2,0.25\n3,0.3\n"},
+  {"fit_cell_trailing_text", "fit --csv {in} --y nu --out {out}", "\"0.2x\" is not a number", "k_star,nu\n1,0.2x\n2,0.25\n3,0.3\n"},
+  {"fit_constant_x", "fit --csv {in} --y nu --out {out}", "k_star is constant", "k_star,nu\n2,0.2\n2,0.25\n2,0.3\n"},
+  {"fit_too_few_rows", "fit --csv {in} --y nu --out {out}", "observations", "k_star,nu\n1,0.2\n"},
+  {"fit_missing_column", "fit --csv {in} --y E --out {out}", "no column \"E\"", "k_star,nu\n1,0.2\n2,0.25\n3,0.3\n"},
+  {"fit_ragged_row", "fit --csv {in} --y nu --out {out}", "cells", "k_star,nu\n1,0.2,7\n2,0.25\n3,0.3\n"},
+  {"fit_csv_dev_zero", "fit --csv /dev/zero --y nu --out {out}", "/dev/zero"},
+  {"fit_csv_binary", "fit --csv {in} --y nu --out {out}", "NUL", "k_star,nu\n1,0.2\0\n"},
+  {"fit_unknown_model", "fit --model cubic --csv {in} --y nu --out {out}", "--model", "k_star,nu\n1,0.2\n"},
+  {"fit_no_data", "fit --y nu --out {out}", "--csv"},
+  {"fit_no_y", "fit --csv {in} --out {out}", "--y", "k_star,nu\n1,0.2\n"},
+  {"fit_study_missing", "fit --study nosuch --y nu --db {db} --out {out}", "no such study"},
+  {"fit_study_no_store", "fit --study s --y nu --db {dir}/none.db --out {out}", "no such run store"},
+  {"fit_loss_unknown", "fit --csv {in} --y nu --loss l1 --out {out}", "--loss", "k_star,nu\n1,0.2\n"},
+  // invert
+  {"invert_target_with_unit", "invert --targets ucs=50.8MPa,ts=4,E=11,nu=0.2", "is not a number"},
+  {"invert_target_repeated", "invert --targets ucs=50,ucs=60,ts=4,E=11,nu=0.2", "given twice"},
+  {"invert_target_unknown", "invert --targets ucs=50,ts=4,E=11,poisson=0.2", "unknown property"},
+  {"invert_target_negative", "invert --targets ucs=-50,ts=4,E=11,nu=0.2", "positive"},
+  {"invert_target_missing", "invert --targets ucs=50,ts=4,E=11", "all four targets"},
+  {"invert_nu_too_big", "invert --targets ucs=50,ts=4,E=11,nu=1.2", "nu"},
+  {"invert_phi_b_negative", "invert --targets ucs=50,ts=4,E=11,nu=0.2 --phi-b -5", "--phi-b"},
+  {"invert_phi_b_nan", "invert --targets ucs=50,ts=4,E=11,nu=0.2 --phi-b nan", "--phi-b"},
+  {"invert_method", "invert --targets ucs=50,ts=4,E=11,nu=0.2 --method newton", "--method"},
+  {"invert_rock_bad", "invert --rock {in}", "in.toml", "[target]\nucs_MPa = 50.0\n"},
+  {"invert_coefficients_bad", "invert --targets ucs=50,ts=4,E=11,nu=0.2 --coefficients {in}", "in.toml", "[nu]\nmodel = \"cubic\"\n"},
+  {"invert_coefficients_dev_zero", "invert --targets ucs=50,ts=4,E=11,nu=0.2 --coefficients /dev/zero", "/dev/zero"},
+  // parity
+  {"parity_seeds_zero", "parity --seeds 0 --out {out}", "--seeds"},
+  {"parity_jobs_negative", "parity --jobs -1 --out {out}", "--jobs"},
+  {"parity_quick_wd", "parity --quick --quick-wd 1 --out {out}", "--quick-wd"},
+  {"parity_cases_bad", "parity --cases {in} --out {out}", "[[case]]", "x = 1\n"},
+  {"parity_cases_dev_zero", "parity --cases /dev/zero --out {out}", "/dev/zero"},
+  {"parity_db_not_sqlite", "parity --cases {data}/parity/thesis.toml --db {in} --out {out}", "not a SQLite database", "plain text\n"},
+  // envelope
+  {"envelope_wd", "envelope --wd 1 --out {out}", "--wd"},
+  {"envelope_seeds_zero", "envelope --seeds 0 --out {out}", "--seeds"},
+  {"envelope_kstar_negative", "envelope --k-star -1 --out {out}", "--k-star"},
+  {"envelope_phi_b_95", "envelope --phi-b 95 --out {out}", "--phi-b"},
+  {"envelope_E_star_nan", "envelope --E-star nan --out {out}", "--E-star"},
+  {"envelope_t_zero", "envelope --t 0 --out {out}", "--t"},
+  {"envelope_c_over_t_zero", "envelope --c-over-t 0 --out {out}", "--c-over-t"},
+  {"envelope_scene_bad", "envelope --scene {in} --out {out}", "specimen.porosity", "[specimen]\nporosity = 0.9\n"},
+};
+// clang-format on
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// Every file below dir with its contents: what "unchanged" is compared on.
+std::map<std::string, std::string> snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string rel = fs::relative(e.path(), dir).string();
+    if (rel == "stdout" || rel == "stderr") continue;
+    files[rel] = e.is_regular_file() ? slurp(e.path()) : std::string("<folder>");
+  }
+  return files;
+}
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+    s.replace(at, from.size(), to);
+  return s;
+}
+
+class Refusals : public ::testing::TestWithParam<Refusal> {
+ protected:
+  static void SetUpTestSuite() {
+    seed_store_ = fs::temp_directory_path() / ("rockcal_refusal_seed_" + std::to_string(getpid()));
+    fs::create_directories(seed_store_);
+    rockcal::db::RunStore store((seed_store_ / "store.db").string());
+    rockcal::db::RunRecord r;
+    r.key = "0123456789abcdef";
+    r.kind = "ucs";
+    r.inputs = "[specimen]";
+    r.status = "completed";
+    r.results["UCS_MPa"] = 50.0;
+    store.insert(r);
+  }
+  static void TearDownTestSuite() { fs::remove_all(seed_store_); }
+  static fs::path seed_store_;
+};
+fs::path Refusals::seed_store_;
+
+TEST_P(Refusals, ExitThreeNamingTheInputAndNothingChanges) {
+  const Refusal c = GetParam();
+  const fs::path dir = fs::temp_directory_path() /
+                       ("rockcal_refusal_" + std::string(c.name) + "_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "out");
+  std::ofstream(dir / "out" / "kept.txt") << "earlier output\n";
+  fs::copy_file(seed_store_ / "store.db", dir / "store.db");
+  const std::string in = (dir / "in.toml").string();
+  if (c.input) {
+    std::ofstream f(in, std::ios::binary);
+    // The table's inputs may hold a NUL byte on purpose: write up to the end of the literal.
+    const std::string text(c.input, c.input + std::char_traits<char>::length(c.input));
+    f << text;
+    if (std::string(c.name) == "fit_csv_binary") f << std::string(1, '\0') << "\n";
+    if (std::string(c.name) == "run_db_damaged") {
+      f.seekp(15);
+      f << std::string(1, '\0') << std::string(4096, 'x');
+    }
+  }
+  std::string args = c.args;
+  args = replace_all(args, "{db}", (dir / "store.db").string());
+  args = replace_all(args, "{out}", (dir / "out").string());
+  args = replace_all(args, "{in}", in);
+  args = replace_all(args, "{dir}", dir.string());
+  args = replace_all(args, "{data}", ROCKCAL_DATA_DIR);
+  const auto before = snapshot(dir);
+  const std::string cmd = "cd " + dir.string() + " && ROCKCAL_DB=" + (dir / "store.db").string() +
+                          " timeout 60 " + ROCKCAL_EXE + " " + args + " >stdout 2>stderr";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << cmd;
+  const std::string said = slurp(dir / "stdout") + slurp(dir / "stderr");
+  EXPECT_EQ(WEXITSTATUS(status), c.exit_code) << cmd << "\n" << said;
+  EXPECT_NE(said.find(c.fragment), std::string::npos) << "expected \"" << c.fragment << "\" in:\n"
+                                                      << said;
+  EXPECT_EQ(snapshot(dir), before) << "the store, --out or the folder changed: " << cmd;
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllCommands, Refusals, ::testing::ValuesIn(kCases),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(RefusalTable, CoversEveryCommandWithAtLeastSixtyCases) {
+  std::set<std::string> commands;
+  for (const Refusal& c : kCases) {
+    const std::string a = c.args;
+    commands.insert(a.substr(0, a.find(' ')));
+  }
+  EXPECT_GE(std::size(kCases), 60u);
+  for (const char* command :
+       {"run", "bench", "jaeger", "damage", "dynamic", "fit", "invert", "parity", "envelope"})
+    EXPECT_TRUE(commands.count(command)) << command;
+}
+
+}  // namespace
