@@ -1,4 +1,17 @@
-# Orchestrates lab tests, fits and inversions into a calibration.
-add_library(rockcal_calibrate INTERFACE)
-target_include_directories(rockcal_calibrate INTERFACE include)
-target_link_libraries(rockcal_calibrate INTERFACE rockcal_solver rockcal_regress rockcal_db)
+# Orchestration between the solver, the macro layer and the store: run requests and their content
+# keys, the run cache, studies, the worker pool and the calibration loop. No file formats here.
+find_package(OpenMP REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(spdlog REQUIRED)
+add_library(rockcal_calibrate STATIC src/scene.cpp src/run_cache.cpp src/calibration.cpp)
+target_include_directories(rockcal_calibrate PUBLIC include)
+target_link_libraries(rockcal_calibrate PUBLIC rockcal_solver rockcal_regress rockcal_db
+                      PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json spdlog::spdlog)
+# Regenerated on every build (cmake/version.cmake), not frozen at configure time: the code version
+# is part of every run key.
+add_custom_target(rockcal_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${CMAKE_BINARY_DIR}/generated/rockcal_version.h -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/rockcal_version.h)
+add_dependencies(rockcal_calibrate rockcal_version)
+target_include_directories(rockcal_calibrate PRIVATE ${CMAKE_BINARY_DIR}/generated)

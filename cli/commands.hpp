@@ -11,5 +11,6 @@ void add_model_commands(CLI::App& app);  // jaeger, damage, dynamic
 void add_fit_commands(CLI::App& app);    // fit, invert
 void add_parity_command(CLI::App& app);
 void add_envelope_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
 
 }  // namespace rockcal::cli

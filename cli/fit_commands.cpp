@@ -18,6 +18,7 @@
 #include "output_dir.hpp"
 #include "plot.hpp"
 #include "regress_files.hpp"
+#include "rock_file.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "rockcal/regress/fit.hpp"
 #include "rockcal/regress/inversion.hpp"
@@ -202,7 +203,8 @@ struct InvertArgs {
 };
 
 void run_invert(const InvertArgs& a) {
-  RockTargets rock;
+  calibrate::Rock rock;
+  rock.name.clear();
   bool have_target = false;
   if (!a.rock.empty()) {
     rock = read_rock(a.rock);
@@ -239,7 +241,7 @@ void run_invert(const InvertArgs& a) {
   if (!(t.ucs_MPa > 0 && t.ts_MPa > 0 && t.E_GPa > 0 && t.nu > 0))
     throw InputError("all four targets (ucs, ts, E, nu) are needed");
   if (t.nu >= 1.0) throw InputError("--targets: nu must be in (0, 1) (2D Poisson ratio)");
-  const double phi = a.phi_b ? *a.phi_b : rock.friction_angle_deg;
+  const double phi = a.phi_b ? *a.phi_b : rock.phi_b_deg;
   if (!(phi >= 0 && phi < 90))
     throw InputError(fmt::format("--phi-b = {} is outside the allowed range [0, 90) deg", phi));
   const regress::Relations rel =

@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
       "Exit status: 0 done; 1 internal or I/O error; 2 a run went unstable or could not be "
       "measured (status and reason printed, no numbers); 3 input refused (the message names the "
       "file or flag, the key and the allowed range); 4 a target the relations cannot reach "
-      "(invert: the nearest feasible point is printed).");
+      "(invert, calibrate: the nearest feasible point is printed); 5 calibrate did not meet its "
+      "tolerance within the budget (the property that missed is named).");
   int verbosity = 0;
   bool quiet = false;
   app.add_flag("-v,--verbose", verbosity, "more log output (-v info, -vv debug)");
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   rockcal::cli::add_fit_commands(app);
   rockcal::cli::add_parity_command(app);
   rockcal::cli::add_envelope_command(app);
+  rockcal::cli::add_calibrate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

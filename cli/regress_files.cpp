@@ -55,19 +55,6 @@ regress::Relation relation(const toml::table& root, const std::string& path,
   return r;
 }
 
-double positive(const toml::table& t, const std::string& path, const std::string& key, double lo,
-                double hi) {
-  auto v = t[key].value<double>();
-  if (!v) throw InputError(path + ": missing or non-numeric rock." + key);
-  if (!std::isfinite(*v) || *v <= lo || *v >= hi) {
-    std::ostringstream m;
-    m << path << ": rock." << key << " = " << *v << " is outside the allowed range (" << lo << ", "
-      << hi << ")";
-    throw InputError(m.str());
-  }
-  return *v;
-}
-
 }  // namespace
 
 regress::Relations read_relations(const std::string& path) {
@@ -79,23 +66,6 @@ regress::Relations read_relations(const std::string& path) {
   r.tensile = relation(root, path, "tensile");
   r.ucs = relation(root, path, "ucs");
   r.source = root["source"].value_or(path);
-  return r;
-}
-
-RockTargets read_rock(const std::string& path) {
-  const toml::table root = parse(path);
-  only_keys(root, path, "", {"rock"});
-  const toml::table* t = root["rock"].as_table();
-  if (!t) throw InputError(path + ": missing table [rock]");
-  only_keys(*t, path, "rock.", {"name", "ucs_MPa", "ts_MPa", "E_GPa", "nu", "friction_angle_deg"});
-  RockTargets r;
-  r.name = (*t)["name"].value_or(path);
-  r.target.ucs_MPa = positive(*t, path, "ucs_MPa", 0.0, 1e4);
-  r.target.ts_MPa = positive(*t, path, "ts_MPa", 0.0, 1e3);
-  r.target.E_GPa = positive(*t, path, "E_GPa", 0.0, 1e3);
-  r.target.nu = positive(*t, path, "nu", 0.0, 1.0);  // 2D Poisson ratio
-  if ((*t)["friction_angle_deg"])
-    r.friction_angle_deg = positive(*t, path, "friction_angle_deg", 0.0, 90.0);
   return r;
 }
 

@@ -1,5 +1,5 @@
-// TOML files of the macro layer -> plain structs: fitted relations (data/coefficients/*.toml) and
-// rock targets (data/rocks/*.toml). Errors name the file, key and allowed range.
+// TOML files of the macro layer -> plain structs: fitted relations (data/coefficients/*.toml).
+// Errors name the file, key and allowed range.
 #pragma once
 
 #include <string>
@@ -9,12 +9,5 @@
 namespace rockcal::cli {
 
 regress::Relations read_relations(const std::string& path);
-
-struct RockTargets {
-  std::string name;
-  regress::MacroProperties target;
-  double friction_angle_deg = 35.0;
-};
-RockTargets read_rock(const std::string& path);
 
 }  // namespace rockcal::cli

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "plot.hpp"
+#include "rock_file.hpp"
 #include "scene_file.hpp"
 
 namespace rockcal::cli {
@@ -44,9 +45,9 @@ TEST(RegressFiles, ShippedRocksInvertToTable37) {
                       {"coal", 5.015, 21.662, 1.631, 11.010}};
   const regress::Relations rel = read_relations(kData + "/coefficients/paper.toml");
   for (const Row& row : rows) {
-    const RockTargets rock = read_rock(kData + "/rocks/" + row.file + ".toml");
-    EXPECT_DOUBLE_EQ(rock.friction_angle_deg, 35.0);
-    const auto r = regress::invert_nlopt(rel, rock.target, rock.friction_angle_deg);
+    const calibrate::Rock rock = read_rock(kData + "/rocks/" + row.file + ".toml");
+    EXPECT_DOUBLE_EQ(rock.phi_b_deg, 35.0);
+    const auto r = regress::invert_nlopt(rel, rock.target, rock.phi_b_deg);
     EXPECT_EQ(r.status, "ok") << row.file;
     EXPECT_NEAR(r.micro.k_star / row.k, 1.0, 0.005) << row.file;
     EXPECT_NEAR(r.micro.E_star_GPa / row.E, 1.0, 0.005) << row.file;
@@ -69,11 +70,26 @@ std::string error_of(const std::string& text, bool rock) {
 }
 
 TEST(RegressFiles, BadFilesNameKeyAndRange) {
-  EXPECT_NE(error_of("[rock]\nucs_MPa = 100\nts_MPa = 5\nE_GPa = 20\nnu = 1.5\n", true)
-                .find("rock.nu = 1.5 is outside the allowed range (0, 1)"),
+  const std::string head = "[rock]\nname = \"r\"\n[target]\n";
+  EXPECT_NE(error_of(head + "ucs_MPa = 100\nts_MPa = 5\nE_GPa = 20\nnu = 0.5\n", true)
+                .find("target.nu = 0.5 is outside the allowed range (0, 0.5)"),
             std::string::npos);
-  EXPECT_NE(error_of("[rock]\nucs = 100\n", true).find("unknown key rock.ucs"), std::string::npos);
-  EXPECT_NE(error_of("[rock]\nts_MPa = 5\nE_GPa = 20\nnu = 0.2\n", true).find("rock.ucs_MPa"),
+  EXPECT_NE(error_of(head + "ucs_MPa = -100\nts_MPa = 5\nE_GPa = 20\nnu = 0.2\n", true)
+                .find("target.ucs_MPa = -100 is outside the allowed range (0, 10000]"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "ucs = 100\n", true).find("unknown key target.ucs"), std::string::npos);
+  EXPECT_NE(
+      error_of(head + "ts_MPa = 5\nE_GPa = 20\nnu = 0.2\n", true).find("missing target.ucs_MPa"),
+      std::string::npos);
+  EXPECT_NE(error_of(head + "ucs_MPa = \"100\"\nts_MPa = 5\nE_GPa = 20\nnu = 0.2\n", true)
+                .find("target.ucs_MPa must be a number"),
+            std::string::npos);
+  EXPECT_NE(error_of("[target]\nucs_MPa = 100\n", true).find("missing table [rock]"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "ucs_MPa = 100\nts_MPa = 5\nE_GPa = 20\nnu = 0.2\n[calibration]\n"
+                            "realisations = 0\n",
+                     true)
+                .find("calibration.realisations = 0"),
             std::string::npos);
   const std::string bad_count =
       "[poisson]\nmodel = \"log_linear\"\ncoefficients = [1, 2, 3]\n"

@@ -1,13 +1,14 @@
-#include "lab_runs.hpp"
+#include "rockcal/calibrate/run_cache.hpp"
 
 #include <omp.h>
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 
 #include "rockcal_version.h"
 
-namespace rockcal::cli {
+namespace rockcal::calibrate {
 namespace {
 
 // The stored form of one lab test: scalar results, the curve, and what it ran on.
@@ -118,24 +119,40 @@ SceneRuns run_scene_tests(const Scene& scene, const std::vector<solver::LabTestK
 }
 
 std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::string& store_path,
-                                 int workers, const std::string& label, bool quiet) {
-  std::vector<SceneRuns> out(scenes.size());
-  if (!store_path.empty()) db::RunStore check(store_path);  // refuse a bad store before any work
+                                 int workers, const std::string& label, bool quiet,
+                                 const std::string& study) {
+  // One job per lab test, UCS tests first: they are the long ones, so the tension tests fill the
+  // gaps (3 specimens on 2 cores finish in ~2 UCS times instead of 2 UCS + 2 tension times). Each
+  // job makes its own specimen (genesis is ~5 % of a UCS test).
+  const solver::LabTestKind kinds[] = {solver::LabTestKind::kUniaxialCompression,
+                                       solver::LabTestKind::kDirectTension};
+  std::vector<std::pair<std::size_t, int>> jobs;
+  for (int k = 0; k < 2; ++k)
+    for (std::size_t j = 0; j < scenes.size(); ++j) jobs.emplace_back(j, k);
+  std::vector<std::array<std::optional<SceneRuns>, 2>> parts(scenes.size());
+  if (!store_path.empty()) {
+    db::RunStore check(store_path);  // refuse a bad store before any work
+    if (!study.empty()) check.create_study(study, "{}");
+  }
   const auto start = std::chrono::steady_clock::now();
   int finished = 0;
-  const int threads = std::max(1, std::min<int>(workers, int(scenes.size())));
+  const int threads = std::max(1, std::min<int>(workers, int(jobs.size())));
 #pragma omp parallel num_threads(threads)
   {
     std::optional<db::RunStore> store;  // one connection per worker
     if (!store_path.empty()) store.emplace(store_path);
+    const std::optional<long> study_id =
+        store && !study.empty() ? store->find_study(study) : std::nullopt;
 #pragma omp for schedule(dynamic, 1)
-    for (std::size_t j = 0; j < scenes.size(); ++j) {
+    for (std::size_t n = 0; n < jobs.size(); ++n) {
+      const auto [j, k] = jobs[n];
       Scene scene = scenes[j];
       scene.run.threads = 1;  // parallel across runs instead
       scene.run.progress = false;
-      out[j] = run_scene_tests(
-          scene, {solver::LabTestKind::kUniaxialCompression, solver::LabTestKind::kDirectTension},
-          store ? &*store : nullptr);
+      SceneRuns part = run_scene_tests(scene, {kinds[k]}, store ? &*store : nullptr);
+      if (study_id && part.runs.front().record.status != "genesis_failed")
+        store->add_to_study(*study_id, part.runs.front().key);
+      parts[j][k] = std::move(part);
 #pragma omp critical(batch_progress)
       {
         ++finished;
@@ -143,15 +160,22 @@ std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::st
           const double elapsed =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           const double rate = finished / std::max(elapsed, 1e-9);
-          std::fprintf(stderr, "\r[%s] %d/%zu scenes  %.2f scenes/min  time left ~%.0f s   ",
-                       label.c_str(), finished, scenes.size(), 60.0 * rate,
-                       double(scenes.size() - finished) / std::max(rate, 1e-12));
+          std::fprintf(stderr, "\r[%s] %d/%zu runs  %.2f runs/min  time left ~%.0f s   ",
+                       label.c_str(), finished, jobs.size(), 60.0 * rate,
+                       double(jobs.size() - finished) / std::max(rate, 1e-12));
           std::fflush(stderr);
         }
       }
     }
   }
   if (!quiet) std::fprintf(stderr, "\n");
+  std::vector<SceneRuns> out(scenes.size());
+  for (std::size_t j = 0; j < scenes.size(); ++j) {
+    for (auto& part : parts[j]) {
+      if (!out[j].specimen && part->specimen) out[j].specimen = std::move(part->specimen);
+      out[j].runs.push_back(std::move(part->runs.front()));
+    }
+  }
   return out;
 }
 
@@ -161,4 +185,4 @@ std::optional<double> stored_value(const db::RunRecord& record, const char* name
   return it->second;
 }
 
-}  // namespace rockcal::cli
+}  // namespace rockcal::calibrate

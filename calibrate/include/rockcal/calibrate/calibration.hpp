@@ -1,0 +1,91 @@
+// `rockcal calibrate`: flat-joint micro-parameters for a rock, proposed by inverting the
+// micro-macro relations and verified (and corrected) by running the numerical lab tests.
+//
+// 0. Reachability: before any DEM run, the relations are inverted; a target they cannot reach
+//    within the parameter bounds (UCS/TS or nu outside what the model produces) stops the
+//    calibration with the nearest reachable point, unless forced.
+// 1. Proposal: NLopt inversion of the relations (regress::invert_nlopt) at the rock's phi_b.
+// 2. Verification: UCS and direct-tension tests on R random specimens (seeds 1..R), in parallel.
+// 3. Correction: while a property's mean misses the tolerance and the budget allows, the targets
+//    are divided by the measured/predicted ratio of each property (the relations corrected by the
+//    residuals measured at the current proposal) and inverted again; the same seeds are used at
+//    every iteration (common random numbers), so a step is not drowned in packing noise.
+// 4. Held-out check: the final proposal on R fresh seeds it never saw, with a 95 % interval.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "rockcal/calibrate/rock.hpp"
+#include "rockcal/calibrate/scene.hpp"
+#include "rockcal/regress/inversion.hpp"
+
+namespace rockcal::calibrate {
+
+// Property order everywhere: UCS, TS, E, nu.
+constexpr std::array<const char*, 4> kPropertyNames = {"UCS", "TS", "E", "nu"};
+
+struct PropertyStats {
+  double target = 0.0;
+  std::vector<double> values;  // one per realisation
+  double mean = 0.0, cov = 0.0, relative_error = 0.0;
+  double ci_low = 0.0, ci_high = 0.0;  // 95 % interval of the mean (Student t)
+};
+
+struct Verification {
+  regress::MicroParameters micro;
+  std::vector<std::uint64_t> seeds;
+  std::array<PropertyStats, 4> properties;
+  double largest_error = 0.0;  // max |relative error| over the four properties
+  bool complete = false;       // every run completed (otherwise message says which failed)
+  std::string message;
+};
+
+struct IterationRecord {
+  int iteration = 0;
+  Verification verification;
+  regress::MacroProperties predicted;  // what the relations predicted for this proposal
+  double cumulative_wall_seconds = 0.0;
+  int cumulative_runs = 0;  // lab-test runs so far (a UCS or a tension test each)
+};
+
+struct CalibrationRequest {
+  Rock rock;
+  regress::Relations relations;
+  Scene base;              // loading, run control and genesis options; the rock sets the rest
+  std::string store_path;  // empty: nothing stored, always compute
+  int workers = 1;
+  bool force = false;  // run even when the relations say a target is unreachable
+  bool progress = true;
+  std::function<void(const IterationRecord&)> on_iteration;  // e.g. print a line
+};
+
+struct CalibrationReport {
+  // calibrated | tolerance_not_met | unreachable | runs_failed
+  std::string status;
+  std::string message;
+  regress::InversionResult initial;  // the relations' proposal (and their reachability verdict)
+  std::vector<IterationRecord> history;
+  Verification verification;     // the accepted iteration, on the calibration seeds
+  Verification held_out;         // the same micro-parameters on fresh seeds
+  bool held_out_agrees = false;  // each verification mean inside the held-out 95 % interval
+  int runs = 0;
+  double wall_seconds = 0.0;
+  std::string study;  // the study the runs were added to
+};
+
+// The scene the rock's structure and fixed parameters define, with micro-parameters and a seed.
+Scene rock_scene(const Scene& base, const Rock& rock, const regress::MicroParameters& micro,
+                 std::uint64_t seed);
+
+// Mean, COV, relative error and 95 % interval of the mean.
+PropertyStats property_stats(double target, const std::vector<double>& values);
+
+CalibrationReport calibrate_rock(const CalibrationRequest& request);
+
+// The report as JSON text (what `--json` prints and the store keeps).
+std::string report_json(const CalibrationRequest& request, const CalibrationReport& report);
+
+}  // namespace rockcal::calibrate

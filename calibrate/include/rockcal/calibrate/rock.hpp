@@ -1,0 +1,33 @@
+// A rock to calibrate: its laboratory targets, the micro-parameters fixed beforehand, the
+// specimen structure and what a calibration may spend (the rock-file format, docs/rocks.md).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "rockcal/regress/inversion.hpp"
+
+namespace rockcal::calibrate {
+
+struct Rock {
+  std::string name, source;
+  // 2D UCS [MPa], direct-tension TS [MPa], E [GPa], nu: what the numerical tests must reproduce.
+  regress::MacroProperties target;
+  // Lab Mohr-Coulomb parameters when known; informative (reported beside the calibration).
+  std::optional<double> cohesion_MPa, friction_angle_deg;
+  // Fixed before calibration (thesis: phi_b from the rock's friction angle; mu, N_r Table 3.3).
+  double phi_b_deg = 35.0;
+  double friction = 0.77;
+  int element_count = 3;
+  // Specimen structure (Table 3.3).
+  double width_mm = 54.0, height_mm = 108.0, width_over_d = 45.0, radius_ratio = 1.66;
+  double porosity = 0.16;
+  // Calibration: relative tolerance on the mean of each property, realisations per verification,
+  // budget in lab-test runs (a UCS or a tension test on one specimen) and in wall minutes.
+  double tolerance = 0.02;
+  int realisations = 3;
+  int budget_runs = 30;
+  double budget_minutes = 10.0;
+};
+
+}  // namespace rockcal::calibrate

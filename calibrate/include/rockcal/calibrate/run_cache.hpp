@@ -1,0 +1,50 @@
+// The run cache: one scene's lab tests through the run store. The content key covers every input
+// that changes the numbers, at full precision, plus seed and code version; a stored run is reused,
+// otherwise genesis + test + storage. Shared by every command and study.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rockcal/calibrate/scene.hpp"
+#include "rockcal/db/run_store.hpp"
+#include "rockcal/solver/lab_test.hpp"
+#include "rockcal/solver/specimen.hpp"
+
+namespace rockcal::calibrate {
+
+const char* kind_name(solver::LabTestKind kind);
+
+struct LabRun {
+  solver::LabTestKind kind;
+  std::string key;
+  db::RunRecord record;
+  bool reused = false;  // found stored, not computed
+  bool raced = false;   // computed, but another process stored the same run first
+  std::optional<solver::LabResult> fresh;  // set when computed in this call
+};
+
+struct SceneRuns {
+  std::vector<LabRun> runs;
+  std::optional<solver::Specimen> specimen;  // generated only if some test was computed
+};
+
+// Runs each test of `kinds` on the scene's specimen (one specimen shared by all of them), or
+// reuses the stored run. store may be null (always compute, nothing stored).
+SceneRuns run_scene_tests(const Scene& scene, const std::vector<solver::LabTestKind>& kinds,
+                          db::RunStore* store);
+
+// Runs the UCS and direct-tension tests of every scene: the worker pool. Independent runs go in
+// parallel on `workers` threads (each world on one thread), one store connection per worker (no
+// store when store_path is empty); each finished run is stored at once (and added to `study` when
+// given), so an interrupted batch loses only the runs in flight and a rerun skips what is stored.
+// Prints a progress line (runs done, rate, time left) unless quiet. out[j].runs = {UCS, tension}.
+std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::string& store_path,
+                                 int workers, const std::string& label, bool quiet,
+                                 const std::string& study = "");
+
+// A stored result, or nullopt when the run did not measure it.
+std::optional<double> stored_value(const db::RunRecord& record, const char* name);
+
+}  // namespace rockcal::calibrate

@@ -1,0 +1,76 @@
+#include "rockcal/calibrate/scene.hpp"
+
+#include <numbers>
+#include <sstream>
+
+namespace rockcal::calibrate {
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+}  // namespace
+
+std::string scene_to_toml(const Scene& s) {
+  std::ostringstream o;
+  o.precision(15);
+  const auto& sp = s.specimen;
+  const auto& fj = s.flat_joint;
+  const auto& ld = s.loading;
+  const auto& rc = s.run;
+  o << "[specimen]\nwidth_mm = " << sp.width * 1e3 << "\nheight_mm = " << sp.height * 1e3
+    << "\nwidth_over_d = " << sp.width_over_d << "\nradius_ratio = " << sp.radius_ratio
+    << "\nporosity = " << sp.porosity << "\ndensity_kg_m3 = " << sp.density
+    << "\nmaterial_pressure_MPa = " << sp.material_pressure / 1e6
+    << "\npacking_modulus_GPa = " << sp.packing_modulus / 1e9
+    << "\ninstallation_gap_ratio = " << sp.installation_gap_ratio
+    << "\ninstallation_gap_mm = " << sp.installation_gap * 1e3 << "\nseed = " << sp.seed << "\n\n";
+  o << "[flat_joint]\nE_star_GPa = " << fj.E_star / 1e9
+    << "\nstiffness_ratio = " << fj.stiffness_ratio
+    << "\ntensile_strength_MPa = " << fj.tensile_strength / 1e6
+    << "\ncohesion_MPa = " << fj.cohesion / 1e6
+    << "\nfriction_angle_deg = " << fj.friction_angle / kDeg << "\nfriction = " << fj.friction
+    << "\nelement_count = " << fj.element_count << "\nradius_multiplier = " << fj.radius_multiplier
+    << "\nwall_E_star_GPa = " << fj.wall_E_star / 1e9 << "\n\n";
+  o << "[test]\nkind = \"" << (ld.kind == solver::LabTestKind::kDirectTension ? "tension" : "ucs")
+    << "\"\nplaten_velocity_m_s = " << ld.platen_velocity
+    << "\ngrip_velocity_m_s = " << ld.grip_velocity << "\nstrain_rate_per_s = " << ld.strain_rate
+    << "\nstop_fraction = " << ld.stop_fraction << "\nmax_strain = " << ld.max_strain
+    << "\ngrip_fraction = " << ld.grip_fraction << "\nsample_strain = " << ld.sample_strain
+    << "\nelastic_low = " << ld.elastic_low << "\nelastic_high = " << ld.elastic_high
+    << "\ncrack_initiation_fraction = " << ld.crack_initiation_fraction
+    << "\nelastic_min_points = " << ld.elastic_min_points << "\nisrm_low = " << ld.isrm_low
+    << "\nisrm_high = " << ld.isrm_high << "\nquasi_static_ratio = " << ld.quasi_static_ratio
+    << "\n\n";
+  o << "[run]\nlocal_damping = " << rc.local_damping << "\ntimestep_safety = " << rc.timestep_safety
+    << "\ndensity_scaling = " << rc.density_scaling << "\nthreads = " << rc.threads
+    << "\nrecord_cracks = " << (rc.record_cracks ? "true" : "false") << "\n";
+  return o.str();
+}
+
+std::string canonical_inputs(const Scene& s) {
+  // 17 significant digits round-trip every double: inputs that differ in any bit differ here.
+  std::ostringstream o;
+  o.precision(17);
+  const auto& sp = s.specimen;
+  const auto& g = sp.genesis;
+  const auto& fj = s.flat_joint;
+  const auto& ld = s.loading;
+  const auto& rc = s.run;
+  o << "specimen " << sp.width << ' ' << sp.height << ' ' << sp.width_over_d << ' '
+    << sp.radius_ratio << ' ' << sp.porosity << ' ' << sp.density << ' ' << sp.material_pressure
+    << ' ' << sp.packing_modulus << ' ' << sp.installation_gap_ratio << ' ' << sp.installation_gap
+    << ' ' << sp.seed << "\ngenesis " << g.cloud_radius_fraction << ' ' << g.expansion_stages << ' '
+    << g.stage_steps << ' ' << g.rearrangement_ratio << ' ' << g.rearrangement_step_limit << ' '
+    << g.pressure_tolerance << ' ' << g.packing_ratio << ' ' << g.servo_iteration_limit << ' '
+    << g.servo_steps << ' ' << g.servo_max_scale_step << ' ' << g.local_damping << "\nflat_joint "
+    << fj.E_star << ' ' << fj.stiffness_ratio << ' ' << fj.tensile_strength << ' ' << fj.cohesion
+    << ' ' << fj.friction_angle << ' ' << fj.friction << ' ' << fj.element_count << ' '
+    << fj.radius_multiplier << ' ' << fj.wall_E_star << "\ntest " << int(ld.kind) << ' '
+    << ld.platen_velocity << ' ' << ld.grip_velocity << ' ' << ld.strain_rate << ' '
+    << ld.stop_fraction << ' ' << ld.max_strain << ' ' << ld.grip_fraction << ' '
+    << ld.sample_strain << ' ' << ld.elastic_low << ' ' << ld.elastic_high << ' '
+    << ld.crack_initiation_fraction << ' ' << ld.elastic_min_points << ' ' << ld.isrm_low << ' '
+    << ld.isrm_high << ' ' << ld.quasi_static_ratio << "\nrun " << rc.local_damping << ' '
+    << rc.timestep_safety << ' ' << rc.density_scaling << ' ' << rc.record_cracks << '\n';
+  return o.str();
+}
+
+}  // namespace rockcal::calibrate

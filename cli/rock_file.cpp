@@ -1,0 +1,140 @@
+#include "rock_file.hpp"
+
+#include <spdlog/fmt/fmt.h>
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+
+#include "input_file.hpp"
+#include "scene_file.hpp"
+
+namespace rockcal::cli {
+namespace {
+
+struct Field {
+  std::function<void(const toml::node&, const std::string& where)> read;
+  bool required = false;
+};
+
+// A number in an open or closed range: range is "()", "(]", "[)" or "[]".
+Field number(double& target, const char* range, double lo, double hi, bool required = false) {
+  return {
+      [&target, range, lo, hi](const toml::node& n, const std::string& w) {
+        const auto v = n.value<double>();
+        if (!v || n.is_boolean()) throw InputError(w + " must be a number");
+        const bool lo_open = range[0] == '(', hi_open = range[1] == ')';
+        if (!std::isfinite(*v) || (lo_open ? *v <= lo : *v < lo) || (hi_open ? *v >= hi : *v > hi))
+          throw InputError(fmt::format("{} = {} is outside the allowed range {}{:g}, {:g}{}", w, *v,
+                                       range[0], lo, hi, range[1]));
+        target = *v;
+      },
+      required};
+}
+
+Field optional_number(std::optional<double>& target, const char* range, double lo, double hi) {
+  return {[&target, range, lo, hi](const toml::node& n, const std::string& w) {
+    double v = 0;
+    number(v, range, lo, hi).read(n, w);
+    target = v;
+  }};
+}
+
+Field integer(int& target, int lo, int hi) {
+  return {[&target, lo, hi](const toml::node& n, const std::string& w) {
+    const auto v = n.value<std::int64_t>();
+    if (!v || !n.is_integer()) throw InputError(w + " must be an integer");
+    if (*v < lo || *v > hi)
+      throw InputError(fmt::format("{} = {} is outside the allowed range [{}, {}]", w, *v, lo, hi));
+    target = int(*v);
+  }};
+}
+
+Field text(std::string& target, bool required = false) {
+  return {[&target](const toml::node& n, const std::string& w) {
+            const auto v = n.value<std::string>();
+            if (!v || !n.is_string()) throw InputError(w + " must be a string");
+            target = *v;
+          },
+          required};
+}
+
+void read_table(const toml::table& root, const std::string& path, const std::string& name,
+                const std::map<std::string, Field>& fields, bool required) {
+  const toml::node* node = root.get(name);
+  if (!node) {
+    if (required) throw InputError(path + ": missing table [" + name + "]");
+    return;
+  }
+  const toml::table* table = node->as_table();
+  if (!table) throw InputError(path + ": [" + name + "] must be a table");
+  for (const auto& [k, v] : *table) {
+    const std::string key(k.str());
+    const auto it = fields.find(key);
+    if (it == fields.end()) {
+      std::string allowed;
+      for (const auto& [a, _] : fields) allowed += (allowed.empty() ? "" : ", ") + a;
+      throw InputError(path + ": unknown key " + name + "." + key + " (allowed: " + allowed + ")");
+    }
+    it->second.read(v, path + ": " + name + "." + key);
+  }
+  for (const auto& [key, field] : fields)
+    if (field.required && !table->get(key))
+      throw InputError(path + ": missing " + name + "." + key);
+}
+
+}  // namespace
+
+calibrate::Rock read_rock(const std::string& path) {
+  const toml::table root = parse_toml_file(path);
+  for (const auto& [k, v] : root) {
+    const std::string key(k.str());
+    if (key != "rock" && key != "target" && key != "fixed" && key != "structure" &&
+        key != "calibration")
+      throw InputError(path + ": unknown table [" + key +
+                       "] (allowed: rock, target, fixed, structure, calibration)");
+  }
+  calibrate::Rock r;
+  r.name = path;
+  read_table(root, path, "rock", {{"name", text(r.name, true)}, {"source", text(r.source)}}, true);
+  std::string ts_test = "direct_tension";
+  auto& t = r.target;
+  read_table(root, path, "target",
+             {{"ucs_MPa", number(t.ucs_MPa, "(]", 0, 1e4, true)},
+              {"ts_MPa", number(t.ts_MPa, "(]", 0, 1e3, true)},
+              {"ts_test", text(ts_test)},
+              {"E_GPa", number(t.E_GPa, "(]", 0, 1e3, true)},
+              {"nu", number(t.nu, "()", 0, 0.5, true)},
+              {"cohesion_MPa", optional_number(r.cohesion_MPa, "(]", 0, 1e4)},
+              {"friction_angle_deg", optional_number(r.friction_angle_deg, "[)", 0, 90)}},
+             true);
+  if (ts_test != "direct_tension")
+    throw InputError(
+        path + ": target.ts_test = \"" + ts_test +
+        "\": rockcal's numerical tensile test is direct tension, so the target must "
+        "be a direct-tension TS (\"direct_tension\"); convert a Brazilian value first");
+  if (t.ts_MPa >= t.ucs_MPa)
+    throw InputError(path + ": target.ts_MPa must be below target.ucs_MPa");
+  read_table(root, path, "fixed",
+             {{"phi_b_deg", number(r.phi_b_deg, "[)", 0, 90)},
+              {"friction", number(r.friction, "[]", 0, 10)},
+              {"element_count", integer(r.element_count, 1, 32)}},
+             false);
+  read_table(root, path, "structure",
+             {{"width_mm", number(r.width_mm, "(]", 0, 1e5)},
+              {"height_mm", number(r.height_mm, "(]", 0, 1e5)},
+              {"width_over_d", number(r.width_over_d, "[]", 2, 500)},
+              {"radius_ratio", number(r.radius_ratio, "[]", 1, 10)},
+              {"porosity", number(r.porosity, "()", 0, 0.5)}},
+             false);
+  read_table(root, path, "calibration",
+             {{"tolerance", number(r.tolerance, "[]", 1e-4, 0.5)},
+              {"realisations", integer(r.realisations, 1, 100)},
+              {"budget_runs", integer(r.budget_runs, 2, 100000)},
+              {"budget_minutes", number(r.budget_minutes, "(]", 0, 1e5)}},
+             false);
+  return r;
+}
+
+}  // namespace rockcal::cli
