@@ -123,12 +123,13 @@ int execute(const CalibrateArgs& a) {
         << std::flush;
   const calibrate::CalibrationReport rep = calibrate::calibrate_rock(req);
   const std::string json = calibrate::report_json(req, rep);
-  std::ofstream(a.out + "/calibration.json") << json << "\n";
+  // An unreachable target ran nothing: it is reported on stdout and leaves --out as it was.
+  if (rep.status != "unreachable") std::ofstream(a.out + "/calibration.json") << json << "\n";
   if (!rep.history.empty()) {
     std::ofstream csv(a.out + "/calibration_history.csv");
     csv << "iteration,cumulative_runs,cumulative_wall_seconds,largest_error,k_star,E_star_GPa,"
            "t_MPa,c_MPa,error_UCS,error_TS,error_E,error_nu\n";
-    Series largest{"largest |relative error| of UCS, TS, E, nu", {}, {}, true};
+    Series largest{"largest of the four", {}, {}, true};
     std::array<Series, 4> each;
     for (int k = 0; k < 4; ++k)
       each[k] = {std::string("|error| ") + calibrate::kPropertyNames[k], {}, {}, false};
@@ -161,10 +162,13 @@ int execute(const CalibrateArgs& a) {
   } else {
     if (rep.status == "unreachable") {
       const auto& p = rep.initial.predicted;
-      std::cout << fmt::format(
-          "unreachable: {}\n  nearest reachable point: UCS {:.4g} MPa, TS {:.4g} MPa, E {:.4g} "
-          "GPa, nu {:.4g} (UCS/TS {:.3g}); --force runs the DEM anyway\n",
-          rep.message, p.ucs_MPa, p.ts_MPa, p.E_GPa, p.nu, p.ucs_MPa / p.ts_MPa);
+      std::cout << "unreachable: " << rep.message << "\n";
+      if (rep.envelope.reachable)
+        std::cout << fmt::format(
+            "  nearest point of the relations: UCS {:.4g} MPa, TS {:.4g} MPa, E {:.4g} GPa, nu "
+            "{:.4g} (UCS/TS {:.3g})\n",
+            p.ucs_MPa, p.ts_MPa, p.E_GPa, p.nu, p.ucs_MPa / p.ts_MPa);
+      std::cout << "  no DEM run was made; --force runs it anyway\n";
     } else if (!rep.history.empty()) {
       print_table("verification", rep.verification);
       print_table("held-out check", rep.held_out);
@@ -177,8 +181,9 @@ int execute(const CalibrateArgs& a) {
       std::cout << fmt::format("held-out means {} the verification's within their 95 % interval\n",
                                rep.held_out_agrees ? "agree with" : "do NOT agree with");
     }
-    std::cout << fmt::format("[{}] {} ({} runs, {:.0f} s); wrote {}/calibration.json", rep.status,
-                             rep.message, rep.runs, rep.wall_seconds, a.out);
+    std::cout << fmt::format("[{}] {} ({} runs, {:.0f} s)", rep.status, rep.message, rep.runs,
+                             rep.wall_seconds);
+    if (rep.status != "unreachable") std::cout << "; wrote " << a.out << "/calibration.json";
     if (!rep.history.empty())
       std::cout << ", calibration_history.csv, calibration_error_vs_time.svg";
     std::cout << "\n";

@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   rockcal::cli::add_parity_command(app);
   rockcal::cli::add_envelope_command(app);
   rockcal::cli::add_calibrate_command(app);
+  rockcal::cli::add_sweep_command(app);
+  rockcal::cli::add_regress_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

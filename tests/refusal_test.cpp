@@ -27,6 +27,9 @@ struct Refusal {
 };
 
 const char* const kScene = "[specimen]\nwidth_over_d = 8.0\n";
+#define ROCK_HEAD "[rock]\nname = \"r\"\n[target]\n"
+#define ROCK_TARGETS "ucs_MPa = 100.0\nts_MPa = 10.0\nE_GPa = 30.0\nnu = 0.25\n"
+const char* const kRock = ROCK_HEAD ROCK_TARGETS;
 
 // clang-format off
 const Refusal kCases[] = {
@@ -160,6 +163,32 @@ const Refusal kCases[] = {
   {"parity_cases_bad", "parity --cases {in} --out {out}", "[[case]]", "x = 1\n"},
   {"parity_cases_dev_zero", "parity --cases /dev/zero --out {out}", "/dev/zero"},
   {"parity_db_not_sqlite", "parity --cases {data}/parity/thesis.toml --db {in} --out {out}", "not a SQLite database", "plain text\n"},
+  // calibrate: flags, rock files, the store, and a target the model cannot reach
+  {"calibrate_no_rock", "calibrate --out {out}", "--rock"},
+  {"calibrate_rock_missing", "calibrate --rock {dir}/none.toml --out {out}", "none.toml"},
+  {"calibrate_rock_dev_zero", "calibrate --rock /dev/zero --out {out}", "/dev/zero"},
+  {"calibrate_rock_no_target", "calibrate --rock {in} --out {out}", "missing table [target]", "[rock]\nname = \"r\"\n"},
+  {"calibrate_rock_missing_ucs", "calibrate --rock {in} --out {out}", "missing target.ucs_MPa", ROCK_HEAD "ts_MPa = 10.0\nE_GPa = 30.0\nnu = 0.25\n"},
+  {"calibrate_rock_negative_ucs", "calibrate --rock {in} --out {out}", "target.ucs_MPa = -100", ROCK_HEAD "ucs_MPa = -100.0\nts_MPa = 10.0\nE_GPa = 30.0\nnu = 0.25\n"},
+  {"calibrate_rock_nu_half", "calibrate --rock {in} --out {out}", "target.nu = 0.5", ROCK_HEAD "ucs_MPa = 100.0\nts_MPa = 10.0\nE_GPa = 30.0\nnu = 0.5\n"},
+  {"calibrate_rock_ts_above_ucs", "calibrate --rock {in} --out {out}", "below target.ucs_MPa", ROCK_HEAD "ucs_MPa = 10.0\nts_MPa = 20.0\nE_GPa = 30.0\nnu = 0.25\n"},
+  {"calibrate_rock_unknown_key", "calibrate --rock {in} --out {out}", "unknown key rock.colour", "[rock]\nname = \"r\"\ncolour = \"grey\"\n"},
+  {"calibrate_rock_unknown_table", "calibrate --rock {in} --out {out}", "unknown table [solver]", ROCK_HEAD ROCK_TARGETS "[solver]\nx = 1\n"},
+  {"calibrate_rock_wrong_type", "calibrate --rock {in} --out {out}", "target.E_GPa must be a number", ROCK_HEAD "ucs_MPa = 100.0\nts_MPa = 10.0\nE_GPa = \"30\"\nnu = 0.25\n"},
+  {"calibrate_rock_brazilian", "calibrate --rock {in} --out {out}", "direct tension", ROCK_HEAD ROCK_TARGETS "ts_test = \"brazilian\"\n"},
+  {"calibrate_rock_realisations", "calibrate --rock {in} --out {out}", "calibration.realisations = 0", ROCK_HEAD ROCK_TARGETS "[calibration]\nrealisations = 0\n"},
+  {"calibrate_rock_structure", "calibrate --rock {in} --out {out}", "structure.width_over_d = 1", ROCK_HEAD ROCK_TARGETS "[structure]\nwidth_over_d = 1.0\n"},
+  {"calibrate_rock_phi_b", "calibrate --rock {in} --out {out}", "fixed.phi_b_deg = 90", ROCK_HEAD ROCK_TARGETS "[fixed]\nphi_b_deg = 90.0\n"},
+  {"calibrate_tol_nan", "calibrate --rock {in} --tol nan --out {out}", "--tol", kRock},
+  {"calibrate_realisations_zero", "calibrate --rock {in} --realisations 0 --out {out}", "--realisations", kRock},
+  {"calibrate_budget_runs", "calibrate --rock {in} --budget-runs 1 --out {out}", "--budget-runs", kRock},
+  {"calibrate_budget_minutes", "calibrate --rock {in} --budget-minutes -1 --out {out}", "--budget-minutes", kRock},
+  {"calibrate_wd", "calibrate --rock {in} --wd 1 --out {out}", "--wd", kRock},
+  {"calibrate_threads", "calibrate --rock {in} --threads -1 --out {out}", "--threads", kRock},
+  {"calibrate_out_file", "calibrate --rock {in} --out {in}", "--out", kRock},
+  {"calibrate_db_not_sqlite", "calibrate --rock {data}/rocks/granite.toml --db {in} --out {out}", "not a SQLite database", "plain text\n"},
+  {"calibrate_unreachable_nu", "calibrate --rock {in} --db {db} --out {out}", "outside what the model produces", ROCK_HEAD "ucs_MPa = 100.0\nts_MPa = 10.0\nE_GPa = 30.0\nnu = 0.45\n", 4},
+  {"calibrate_unreachable_ratio", "calibrate --rock {in} --db {db} --out {out}", "UCS/TS = 100", ROCK_HEAD "ucs_MPa = 100.0\nts_MPa = 1.0\nE_GPa = 30.0\nnu = 0.25\n", 4},
   // envelope
   {"envelope_wd", "envelope --wd 1 --out {out}", "--wd"},
   {"envelope_seeds_zero", "envelope --seeds 0 --out {out}", "--seeds"},
@@ -257,6 +286,30 @@ TEST_P(Refusals, ExitThreeNamingTheInputAndNothingChanges) {
 INSTANTIATE_TEST_SUITE_P(AllCommands, Refusals, ::testing::ValuesIn(kCases),
                          [](const auto& info) { return std::string(info.param.name); });
 
+TEST(StoredRuns, AReusedRunStillWritesItsSpecimenVtk) {
+  // The store keeps numbers, not particle states: a run stored by an earlier call (or by one
+  // killed between the commit and the VTK) must still give its picture in a new --out.
+  const fs::path dir =
+      fs::temp_directory_path() / ("rockcal_reused_vtk_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "tiny.toml") << "[specimen]\nwidth_over_d = 6.0\n";
+  auto run = [&](const std::string& out) {
+    const std::string cmd = "cd " + dir.string() + " && " + ROCKCAL_EXE +
+                            " run --scene tiny.toml --db store.db --json --out " + out + " >" +
+                            out + ".json 2>/dev/null";
+    return std::system(cmd.c_str());
+  };
+  ASSERT_EQ(run("first"), 0);
+  ASSERT_EQ(run("second"), 0);
+  const std::string second = slurp(dir / "second.json");
+  EXPECT_NE(second.find("\"reused\": true"), std::string::npos) << second;
+  EXPECT_TRUE(fs::exists(dir / "second" / "tiny_ucs_specimen.vtk"));
+  EXPECT_EQ(slurp(dir / "first" / "tiny_ucs_specimen.vtk"),
+            slurp(dir / "second" / "tiny_ucs_specimen.vtk"));  // the same run, recomputed
+  fs::remove_all(dir);
+}
+
 TEST(RefusalTable, CoversEveryCommandWithAtLeastSixtyCases) {
   std::set<std::string> commands;
   for (const Refusal& c : kCases) {
@@ -264,8 +317,8 @@ TEST(RefusalTable, CoversEveryCommandWithAtLeastSixtyCases) {
     commands.insert(a.substr(0, a.find(' ')));
   }
   EXPECT_GE(std::size(kCases), 60u);
-  for (const char* command :
-       {"run", "bench", "jaeger", "damage", "dynamic", "fit", "invert", "parity", "envelope"})
+  for (const char* command : {"run", "bench", "jaeger", "damage", "dynamic", "fit", "invert",
+                              "parity", "envelope", "calibrate"})
     EXPECT_TRUE(commands.count(command)) << command;
 }
 

@@ -119,8 +119,33 @@ TEST(Plot, WritesOneElementPerSeries) {
   for (std::size_t p = svg.find("<circle"); p != std::string::npos; p = svg.find("<circle", p + 1))
     ++circles;
   EXPECT_EQ(lines, 1u);
-  EXPECT_EQ(circles, 3u);
+  EXPECT_EQ(circles, 4u);  // three points and the legend's marker
   EXPECT_NE(svg.find("title &lt;x&gt;"), std::string::npos);
+}
+
+std::string svg_of(const std::vector<Series>& series) {
+  const std::string path = ::testing::TempDir() + "plot_ticks.svg";
+  write_svg_plot(path, series, {"t", "x", "y", false});
+  std::ifstream f(path);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+TEST(Plot, TicksAreRoundNumbersNotDataValues) {
+  // Data from 6.96e-05 to 18.4 used to give ticks at 6.96e-05, 0.0869, 9.19, 18.4.
+  const std::string svg = svg_of({{"a", {6.96e-05, 9.19, 18.4}, {0.0869, 3.0, 18.4}}});
+  for (const char* tick : {">0<", ">5<", ">10<", ">15<", ">20<"})
+    EXPECT_NE(svg.find(tick), std::string::npos) << tick;
+  for (const char* raw : {"6.96e-05", "0.0869", "9.19", "18.4"})
+    EXPECT_EQ(svg.find(std::string(">") + raw + "<"), std::string::npos) << raw;
+  const std::string small = svg_of({{"a", {0.0, 1.0}, {0.0012, 0.0031}}});
+  EXPECT_NE(small.find(">0.003<"), std::string::npos);  // a 1e-3 step shows three decimals
+  EXPECT_NE(small.find(">0.004<"), std::string::npos);
+}
+
+TEST(Plot, CoincidingCurvesAreSaidToCoincide) {
+  const std::string svg = svg_of({{"UCS", {1, 2, 3}, {1, 2, 3}}, {"TS", {1, 2, 3}, {1, 2, 3}}});
+  EXPECT_NE(svg.find("TS (= UCS)"), std::string::npos);
+  EXPECT_NE(svg.find("stroke-dasharray"), std::string::npos);
 }
 
 }  // namespace

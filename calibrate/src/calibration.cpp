@@ -131,6 +131,31 @@ PropertyStats property_stats(double target, const std::vector<double>& values) {
   return p;
 }
 
+Reachability check_envelope(const Rock& rock, const Envelope& e) {
+  Reachability r;
+  const double ratio = rock.target.ucs_MPa / rock.target.ts_MPa;
+  const double nu = rock.target.nu;
+  r.nearest_ucs_over_ts = std::clamp(ratio, e.ucs_over_ts_min, e.ucs_over_ts_max);
+  r.nearest_nu = std::clamp(nu, e.nu_min, e.nu_max);
+  std::string why;
+  if (r.nearest_ucs_over_ts != ratio)
+    why = fmt::format(
+        "UCS/TS = {:.3g} lies outside what the model produces [{:g}, {:g}] (nearest: "
+        "{:g}, e.g. UCS {:.4g} MPa with TS {:g} MPa)",
+        ratio, e.ucs_over_ts_min, e.ucs_over_ts_max, r.nearest_ucs_over_ts,
+        r.nearest_ucs_over_ts * rock.target.ts_MPa, rock.target.ts_MPa);
+  if (r.nearest_nu != nu)
+    why += fmt::format(
+        "{}2D nu = {:.3g} lies outside what the model produces [{:g}, {:g}] "
+        "(nearest: {:g})",
+        why.empty() ? "" : "; ", nu, e.nu_min, e.nu_max, r.nearest_nu);
+  if (!why.empty()) {
+    r.reachable = false;
+    r.message = why + "; envelope: " + e.source;
+  }
+  return r;
+}
+
 CalibrationReport calibrate_rock(const CalibrationRequest& req) {
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
@@ -139,10 +164,13 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
   const Rock& rock = req.rock;
   CalibrationReport rep;
   // 0 + 1: the relations' proposal, and whether they can reach the targets at all.
+  rep.envelope = check_envelope(rock, req.envelope);
   rep.initial = regress::invert_nlopt(req.relations, rock.target, rock.phi_b_deg);
-  if (!rep.initial.reachable && !req.force) {
+  if ((!rep.envelope.reachable || !rep.initial.reachable) && !req.force) {
     rep.status = "unreachable";
-    rep.message = rep.initial.message;
+    rep.message = !rep.envelope.reachable
+                      ? rep.envelope.message
+                      : "the relations cannot reach the targets: " + rep.initial.message;
     return rep;
   }
   std::string study;
@@ -297,6 +325,12 @@ std::string report_json(const CalibrationRequest& req, const CalibrationReport& 
                  {"units", {{"UCS", "MPa"}, {"TS", "MPa"}, {"E", "GPa"}, {"nu", "-"}}}};
   j["tolerance"] = rock.tolerance;
   j["relations"] = req.relations.source;
+  j["envelope"] = {{"reachable", rep.envelope.reachable},
+                   {"message", rep.envelope.message},
+                   {"target_ucs_over_ts", rock.target.ucs_MPa / rock.target.ts_MPa},
+                   {"nearest_ucs_over_ts", rep.envelope.nearest_ucs_over_ts},
+                   {"nearest_nu", rep.envelope.nearest_nu},
+                   {"source", req.envelope.source}};
   j["reachability"] = {{"reachable", rep.initial.reachable},
                        {"status", rep.initial.status},
                        {"message", rep.initial.message},

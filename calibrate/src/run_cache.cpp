@@ -137,6 +137,12 @@ std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::st
   const auto start = std::chrono::steady_clock::now();
   int finished = 0;
   const int threads = std::max(1, std::min<int>(workers, int(jobs.size())));
+  // The UCS tests of the last round (3 specimens on 2 workers: the third) would run alone on one
+  // core while the other finishes the short tension tests and then idles: give them every core
+  // (results do not depend on the thread count, so the store key does not either).
+  const std::size_t ucs_jobs = scenes.size();
+  const std::size_t tail_from = ucs_jobs - ucs_jobs % std::size_t(threads);
+  if (tail_from < ucs_jobs) omp_set_max_active_levels(2);
 #pragma omp parallel num_threads(threads)
   {
     std::optional<db::RunStore> store;  // one connection per worker
@@ -147,7 +153,7 @@ std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::st
     for (std::size_t n = 0; n < jobs.size(); ++n) {
       const auto [j, k] = jobs[n];
       Scene scene = scenes[j];
-      scene.run.threads = 1;  // parallel across runs instead
+      scene.run.threads = n >= tail_from && n < ucs_jobs ? threads : 1;  // else parallel runs
       scene.run.progress = false;
       SceneRuns part = run_scene_tests(scene, {kinds[k]}, store ? &*store : nullptr);
       if (study_id && part.runs.front().record.status != "genesis_failed")

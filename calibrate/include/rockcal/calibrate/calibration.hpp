@@ -51,9 +51,28 @@ struct IterationRecord {
   int cumulative_runs = 0;  // lab-test runs so far (a UCS or a tension test each)
 };
 
+// What the flat-joint model can produce at all, measured over k* 1-10, c/t 1-20, phi_b 0-60
+// deg (docs/envelope.md, `rockcal envelope`, w/d 20). The relations extrapolate beyond it (the
+// thesis' nu relation reaches 0.45 at k* 13, the solver 0.37 at k* 10), so both are asked.
+struct Envelope {
+  double ucs_over_ts_min = 2.6, ucs_over_ts_max = 33.0;
+  double nu_min = 0.027, nu_max = 0.366;
+  std::string source = "docs/envelope.md (rockcal envelope, w/d 20)";
+};
+
+// Before any DEM run: a target outside the envelope, or one the relations cannot reach within the
+// parameter bounds, with the nearest reachable values.
+struct Reachability {
+  bool reachable = true;
+  std::string message;
+  double nearest_ucs_over_ts = 0.0, nearest_nu = 0.0;
+};
+Reachability check_envelope(const Rock& rock, const Envelope& envelope);
+
 struct CalibrationRequest {
   Rock rock;
   regress::Relations relations;
+  Envelope envelope;
   Scene base;              // loading, run control and genesis options; the rock sets the rest
   std::string store_path;  // empty: nothing stored, always compute
   int workers = 1;
@@ -66,6 +85,7 @@ struct CalibrationReport {
   // calibrated | tolerance_not_met | unreachable | runs_failed
   std::string status;
   std::string message;
+  Reachability envelope;             // the envelope's verdict on the targets
   regress::InversionResult initial;  // the relations' proposal (and their reachability verdict)
   std::vector<IterationRecord> history;
   Verification verification;     // the accepted iteration, on the calibration seeds

@@ -1,0 +1,133 @@
+#include "rockcal/calibrate/studies.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "rockcal/calibrate/run_cache.hpp"
+
+namespace rockcal::calibrate {
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+}  // namespace
+
+Scene sensitivity_base() {
+  Scene s;
+  s.source = "sensitivity base point (thesis Table 3.4)";
+  s.flat_joint.stiffness_ratio = 2.0;
+  s.flat_joint.E_star = 20e9;
+  s.flat_joint.tensile_strength = 4e6;
+  s.flat_joint.cohesion = 40e6;
+  s.flat_joint.friction_angle = 35.0 * kDeg;
+  return s;
+}
+
+std::vector<StudyPoint> sensitivity_points(const Scene& base) {
+  std::vector<StudyPoint> points;
+  auto add = [&](const char* name, std::vector<double> values, auto set) {
+    for (double v : values) {
+      StudyPoint p{{{"swept_" + std::string(name), v}}, base};
+      set(p.scene, v);
+      points.push_back(p);
+    }
+  };
+  add("k_star", {1.4, 2.0, 2.5, 3.0, 3.6},
+      [](Scene& s, double v) { s.flat_joint.stiffness_ratio = v; });
+  add("E_star_GPa", {10, 20, 40, 60, 80},
+      [](Scene& s, double v) { s.flat_joint.E_star = v * 1e9; });
+  add("t_MPa", {2, 3, 4, 6, 8},
+      [](Scene& s, double v) { s.flat_joint.tensile_strength = v * 1e6; });
+  add("c_MPa", {20, 30, 40, 60, 80}, [](Scene& s, double v) { s.flat_joint.cohesion = v * 1e6; });
+  add("phi_b_deg", {15, 25, 35, 45, 55},
+      [](Scene& s, double v) { s.flat_joint.friction_angle = v * kDeg; });
+  return points;
+}
+
+std::vector<StudyPoint> resolution_points(const Scene& base, const std::vector<double>& w_over_d) {
+  std::vector<StudyPoint> points;
+  for (double wd : w_over_d) {
+    StudyPoint p{{{"width_over_d", wd}}, base};
+    p.scene.specimen.width_over_d = wd;
+    points.push_back(p);
+  }
+  return points;
+}
+
+std::vector<StudyPoint> element_points(const Scene& base) {
+  std::vector<StudyPoint> points;
+  for (int n = 1; n <= 6; ++n) {
+    StudyPoint p{{{"element_count", double(n)}}, base};
+    p.scene.flat_joint.element_count = n;
+    points.push_back(p);
+  }
+  return points;
+}
+
+std::vector<StudyPoint> design_points(const Scene& base, int count, std::uint64_t design_seed) {
+  // Latin hypercube: each dimension cut into `count` strata, one point per stratum, strata
+  // paired by independent random permutations; positions inside a stratum random.
+  std::mt19937_64 rng(design_seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  constexpr int kDims = 5;
+  std::vector<std::vector<double>> u(kDims, std::vector<double>(count));
+  for (int d = 0; d < kDims; ++d) {
+    std::vector<int> strata(count);
+    for (int i = 0; i < count; ++i) strata[i] = i;
+    std::shuffle(strata.begin(), strata.end(), rng);
+    for (int i = 0; i < count; ++i) u[d][i] = (strata[i] + unit(rng)) / count;
+  }
+  auto lin = [](double q, double lo, double hi) { return lo + q * (hi - lo); };
+  auto log = [](double q, double lo, double hi) { return lo * std::pow(hi / lo, q); };
+  std::vector<StudyPoint> points;
+  for (int i = 0; i < count; ++i) {
+    const double k = lin(u[0][i], 1.2, 4.0), E = log(u[1][i], 5.0, 100.0),
+                 t = log(u[2][i], 1.0, 30.0), ct = log(u[3][i], 1.0, 20.0),
+                 phi = lin(u[4][i], 15.0, 55.0);
+    StudyPoint p{
+        {{"k_star", k}, {"E_star_GPa", E}, {"t_MPa", t}, {"c_MPa", ct * t}, {"phi_b_deg", phi}},
+        base};
+    auto& fj = p.scene.flat_joint;
+    fj.stiffness_ratio = k;
+    fj.E_star = E * 1e9;
+    fj.tensile_strength = t * 1e6;
+    fj.cohesion = ct * t * 1e6;
+    fj.friction_angle = phi * kDeg;
+    points.push_back(p);
+  }
+  return points;
+}
+
+std::vector<StudyRow> run_study(const std::string& name, const std::vector<StudyPoint>& points,
+                                int realisations, const std::string& store_path, int workers,
+                                bool quiet) {
+  std::vector<Scene> scenes;
+  std::vector<StudyRow> rows;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (int r = 1; r <= realisations; ++r) {
+      Scene s = points[i].scene;
+      s.specimen.seed = std::uint64_t(r);
+      scenes.push_back(s);
+      rows.push_back({i, std::uint64_t(r), {}, {}, {}, {}, {}, {}});
+    }
+  const std::vector<SceneRuns> done = run_batch(scenes, store_path, workers, name, quiet, name);
+  for (std::size_t j = 0; j < done.size(); ++j) {
+    const LabRun& ucs = done[j].runs[0];
+    const LabRun& ten = done[j].runs[1];
+    StudyRow& row = rows[j];
+    row.ucs_status = ucs.record.status;
+    row.tension_status = ten.record.status;
+    const auto lab = [](const LabRun& r) {
+      return r.record.status == "completed" || r.record.status == "strain_limit";
+    };
+    if (lab(ucs)) {
+      row.ucs_MPa = stored_value(ucs.record, "UCS_MPa");
+      row.E_GPa = stored_value(ucs.record, "E_GPa");
+      row.nu = stored_value(ucs.record, "nu");
+    }
+    if (lab(ten)) row.ts_MPa = stored_value(ten.record, "TS_MPa");
+  }
+  return rows;
+}
+
+}  // namespace rockcal::calibrate

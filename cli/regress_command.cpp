@@ -1,0 +1,140 @@
+// `rockcal regress --study NAME`: fits the four micro-macro relations (nu, E/E*, TS/t, UCS/c) to
+// the lab values of a stored study and writes a coefficients file that `invert` and `calibrate`
+// read (--coefficients), with R^2, AAREP, standard errors and the data set's identity.
+#include <spdlog/fmt/fmt.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <numbers>
+
+#include "commands.hpp"
+#include "output_dir.hpp"
+#include "plot.hpp"
+#include "rockcal/db/run_store.hpp"
+#include "rockcal/regress/fit.hpp"
+#include "rockcal_version.h"
+#include "scene_file.hpp"
+
+namespace rockcal::cli {
+namespace {
+
+struct RegressArgs {
+  std::string study, db, out = "out/regress/coefficients.toml";
+};
+
+struct Relation {
+  const char* table;  // poisson, modulus, tensile, ucs
+  const char* model;
+  const char* y_name;
+  regress::FitData data;
+  regress::FitResult fit;
+};
+
+void execute(const RegressArgs& a) {
+  const std::string path = a.db.empty() ? db::RunStore::default_path() : a.db;
+  if (!std::filesystem::exists(path))
+    throw InputError("--db " + path + ": no such run store, so no study " + a.study);
+  db::RunStore store(path);
+  const auto id = store.find_study(a.study);
+  if (!id) throw InputError("--study " + a.study + ": no such study in " + path);
+  Relation rel[] = {{"poisson", "log_linear", "nu", {}, {}},
+                    {"modulus", "log_linear", "E/E*", {}, {}},
+                    {"tensile", "log_linear", "TS/t", {}, {}},
+                    {"ucs", "thesis_ucs", "UCS/c", {}, {}}};
+  int lab_values = 0, skipped = 0;
+  for (const std::string& key : store.study_runs(*id)) {
+    const auto run = store.find(key);
+    if (!run) continue;
+    if (run->status != "completed" && run->status != "strain_limit") {
+      ++skipped;  // only quasi-static lab values are data
+      continue;
+    }
+    const auto& v = run->results;
+    auto get = [&](const char* n) { return v.count(n) ? v.at(n) : NAN; };
+    const double k = get("k_star"), E = get("E_star_GPa"), t = get("t_MPa"), c = get("c_MPa"),
+                 phi = get("phi_b_deg") * std::numbers::pi / 180.0;
+    ++lab_values;
+    if (run->kind == "ucs") {
+      rel[0].data.x.push_back({k});
+      rel[0].data.y.push_back(get("nu"));
+      rel[1].data.x.push_back({k});
+      rel[1].data.y.push_back(get("E_GPa") / E);
+      rel[3].data.x.push_back({k, std::tan(phi), E / c, t / c});
+      rel[3].data.y.push_back(get("UCS_MPa") / c);
+    } else {
+      rel[2].data.x.push_back({k});
+      rel[2].data.y.push_back(get("TS_MPa") / t);
+    }
+  }
+  for (Relation& r : rel) {
+    try {
+      r.fit = regress::fit(r.model, r.data);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(fmt::format("--study {}: the {} relation cannot be fitted: {}", a.study,
+                                   r.table, e.what()));
+    }
+    if (!r.fit.converged) {
+      std::cerr << fmt::format("rockcal: the {} fit did not converge: {}\n", r.table,
+                               r.fit.message);
+      throw CLI::RuntimeError(2);
+    }
+  }
+  const std::filesystem::path out(a.out);
+  prepare_output_dir("--out", out.has_parent_path() ? out.parent_path().string() : ".");
+  std::ofstream f(a.out);
+  f.precision(8);
+  f << "# rockcal's micro-macro relations, fitted by `rockcal regress` to its own runs.\n"
+    << "# Units inside the relations: E* in GPa, c and t in MPa.\n"
+    << "source = \"rockcal regress, study " << a.study << "\"\n"
+    << "# data set: " << lab_values << " lab-value runs (" << skipped
+    << " runs of the study were not lab values and were left out), store " << path << ", code "
+    << ROCKCAL_VERSION << "\n";
+  std::cout << fmt::format("relations fitted to study {} ({} lab-value runs):\n", a.study,
+                           lab_values);
+  for (const Relation& r : rel) {
+    const auto& info = regress::model_info(r.model);
+    f << "\n[" << r.table << "]   # " << r.y_name << ": " << info.formula << "; R^2 = " << r.fit.r2
+      << ", AAREP = " << 100 * r.fit.aarep << " %, n = " << r.fit.observations
+      << "; standard errors:";
+    for (double se : r.fit.standard_errors) f << ' ' << se;
+    f << "\nmodel = \"" << r.model << "\"\ncoefficients = [";
+    for (std::size_t k = 0; k < r.fit.coefficients.size(); ++k)
+      f << (k ? ", " : "") << r.fit.coefficients[k];
+    f << "]\n";
+    std::cout << fmt::format("  {:<8} {:<6} R^2 {:.4f}  AAREP {:5.2f} %  n {:3d}  coefficients",
+                             r.table, r.y_name, r.fit.r2, 100 * r.fit.aarep, r.fit.observations);
+    for (std::size_t k = 0; k < r.fit.coefficients.size(); ++k)
+      std::cout << fmt::format(" {}={:.4g}(+-{:.2g})", info.coefficients[k], r.fit.coefficients[k],
+                               r.fit.standard_errors[k]);
+    std::cout << "\n";
+    Series obs{"runs", r.data.y, r.fit.predicted, true};
+    const double lo = *std::min_element(r.data.y.begin(), r.data.y.end());
+    const double hi = *std::max_element(r.data.y.begin(), r.data.y.end());
+    write_svg_plot(
+        (out.parent_path() / (std::string("regress_") + r.table + ".svg")).string(),
+        {{"predicted = observed", {lo, hi}, {lo, hi}}, obs},
+        {std::string("Relation ") + r.table + ": predicted against observed " + r.y_name,
+         std::string("observed ") + r.y_name, std::string("predicted ") + r.y_name, false});
+    store.save_regression({0, r.model, "study " + a.study, r.fit.coefficients,
+                           r.fit.standard_errors, r.fit.r2, r.fit.aarep, r.fit.observations});
+  }
+  std::cout << "wrote " << a.out << " (use it with --coefficients) and regress_*.svg\n";
+}
+
+}  // namespace
+
+void add_regress_command(CLI::App& app) {
+  auto a = std::make_shared<RegressArgs>();
+  CLI::App* c = app.add_subcommand(
+      "regress", "Fit the micro-macro relations to a stored study; write a coefficients file");
+  c->add_option("--study", a->study, "stored study (e.g. from rockcal sweep design)")->required();
+  c->add_option("--db", a->db, "run store (default $ROCKCAL_DB or ./rockcal.db)");
+  c->add_option("--out", a->out,
+                "coefficients file to write (default out/regress/coefficients.toml)");
+  c->callback([a] { execute(*a); });
+}
+
+}  // namespace rockcal::cli

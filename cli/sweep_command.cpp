@@ -1,0 +1,286 @@
+// `rockcal sweep sensitivity|resolution|elements|design`: studies of the model (calibrate/
+// studies.hpp does the runs; this file parses flags, summarises and writes tables and plots).
+#include <spdlog/fmt/fmt.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <thread>
+
+#include "commands.hpp"
+#include "output_dir.hpp"
+#include "plot.hpp"
+#include "rockcal/calibrate/studies.hpp"
+#include "rockcal/db/run_store.hpp"
+#include "scene_file.hpp"
+
+namespace rockcal::cli {
+namespace {
+
+using calibrate::StudyPoint;
+using calibrate::StudyRow;
+
+struct SweepArgs {
+  std::string kind, scene, db, out;
+  bool no_db = false, json = false, no_progress = false;
+  std::optional<double> width_over_d;
+  int realisations = 0, jobs = 0, count = 85;
+  std::uint64_t design_seed = 1;
+  std::vector<double> w_over_d = {5, 10, 15, 20, 30, 45, 60};
+};
+
+const char* const kProps[] = {"UCS_MPa", "TS_MPa", "E_GPa", "nu"};
+
+std::optional<double> prop(const StudyRow& r, int k) {
+  return k == 0 ? r.ucs_MPa : k == 1 ? r.ts_MPa : k == 2 ? r.E_GPa : r.nu;
+}
+
+struct Summary {
+  double mean = NAN, cov = NAN;
+  int n = 0;
+};
+Summary summarise(const std::vector<double>& v) {
+  Summary s;
+  s.n = int(v.size());
+  if (v.empty()) return s;
+  double sum = 0;
+  for (double x : v) sum += x;
+  s.mean = sum / double(v.size());
+  double ss = 0;
+  for (double x : v) ss += (x - s.mean) * (x - s.mean);
+  s.cov = v.size() > 1 ? std::sqrt(ss / double(v.size() - 1)) / std::fabs(s.mean) : 0.0;
+  return s;
+}
+
+// Per point and property: mean and COV over the realisations.
+std::vector<std::array<Summary, 4>> per_point(const std::vector<StudyPoint>& points,
+                                              const std::vector<StudyRow>& rows) {
+  std::vector<std::array<std::vector<double>, 4>> values(points.size());
+  for (const StudyRow& r : rows)
+    for (int k = 0; k < 4; ++k)
+      if (auto v = prop(r, k)) values[r.point][k].push_back(*v);
+  std::vector<std::array<Summary, 4>> out(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (int k = 0; k < 4; ++k) out[i][k] = summarise(values[i][k]);
+  return out;
+}
+
+void write_rows(const std::string& path, const std::vector<StudyPoint>& points,
+                const std::vector<StudyRow>& rows) {
+  std::ofstream csv(path);
+  csv.precision(10);
+  for (const auto& [name, _] : points.front().parameters) csv << name << ',';
+  csv << "seed,ucs_status,tension_status,UCS_MPa,TS_MPa,E_GPa,nu\n";
+  for (const StudyRow& r : rows) {
+    for (const auto& [_, v] : points[r.point].parameters) csv << v << ',';
+    csv << r.seed << ',' << r.ucs_status << ',' << r.tension_status;
+    for (int k = 0; k < 4; ++k) {
+      csv << ',';
+      if (auto v = prop(r, k)) csv << *v;  // empty cell: not a lab value (see the status)
+    }
+    csv << '\n';
+  }
+}
+
+int execute(const SweepArgs& a) {
+  if (a.realisations < 0 || a.realisations > 100)
+    throw InputError("--realisations must be in [1, 100]");
+  if (a.jobs < 0 || a.jobs > 1024) throw InputError("--jobs must be in [0, 1024]");
+  if (a.width_over_d && !(*a.width_over_d >= 2 && *a.width_over_d <= 500))
+    throw InputError(
+        fmt::format("--wd = {} is outside the allowed range [2, 500]", *a.width_over_d));
+  for (double wd : a.w_over_d)
+    if (!(wd >= 2 && wd <= 500))
+      throw InputError(fmt::format("--w-over-d: {} is outside the allowed range [2, 500]", wd));
+  if (a.count < 2 || a.count > 10000) throw InputError("--count must be in [2, 10000]");
+  Scene base = a.scene.empty() ? calibrate::sensitivity_base() : read_scene(a.scene);
+  // Default sizes: the thesis' w/d 45 costs ~40 s per UCS test; w/d 20 keeps a sweep in minutes.
+  base.specimen.width_over_d = a.width_over_d.value_or(a.kind == "resolution" ? 45.0 : 20.0);
+  std::vector<StudyPoint> points;
+  int realisations = a.realisations;
+  if (a.kind == "sensitivity") {
+    points = calibrate::sensitivity_points(base);
+    if (!realisations) realisations = 3;
+  } else if (a.kind == "resolution") {
+    points = calibrate::resolution_points(base, a.w_over_d);
+    if (!realisations) realisations = 5;
+  } else if (a.kind == "elements") {
+    points = calibrate::element_points(base);
+    if (!realisations) realisations = 3;
+  } else {
+    points = calibrate::design_points(base, a.count, a.design_seed);
+    if (!realisations) realisations = 1;
+  }
+  for (StudyPoint& p : points) {
+    p.scene.source = "sweep " + a.kind;
+    validate_scene(p.scene);
+  }
+  const std::string out = a.out.empty() ? "out/sweep_" + a.kind : a.out;
+  prepare_output_dir("--out", out);
+  const std::string store_path =
+      a.no_db ? std::string() : (a.db.empty() ? db::RunStore::default_path() : a.db);
+  const int workers = a.jobs > 0 ? a.jobs : int(std::max(1u, std::thread::hardware_concurrency()));
+  std::string name =
+      fmt::format("sweep/{}/wd{:g}/R{}", a.kind, base.specimen.width_over_d, realisations);
+  if (a.kind == "design") name += fmt::format("/n{}/seed{}", a.count, a.design_seed);
+  if (!a.scene.empty()) name += "/" + a.scene;
+  const std::vector<StudyRow> rows =
+      calibrate::run_study(name, points, realisations, store_path, workers, a.no_progress);
+  write_rows(out + "/" + a.kind + "_runs.csv", points, rows);
+  const auto summary = per_point(points, rows);
+  int failed = 0;
+  for (const StudyRow& r : rows)
+    failed += (r.ucs_status != "completed" && r.ucs_status != "strain_limit") +
+              (r.tension_status != "completed" && r.tension_status != "strain_limit");
+  nlohmann::json report{{"study", name},
+                        {"store", store_path},
+                        {"points", points.size()},
+                        {"realisations", realisations},
+                        {"runs_not_lab_values", failed}};
+  {
+    std::ofstream csv(out + "/" + a.kind + "_summary.csv");
+    for (const auto& [n, _] : points.front().parameters) csv << n << ',';
+    csv << "UCS_MPa_mean,UCS_MPa_cov,TS_MPa_mean,TS_MPa_cov,E_GPa_mean,E_GPa_cov,nu_mean,nu_cov,"
+           "realisations\n";
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      for (const auto& [_, v] : points[i].parameters) csv << v << ',';
+      for (int k = 0; k < 4; ++k) csv << summary[i][k].mean << ',' << summary[i][k].cov << ',';
+      csv << summary[i][0].n << '\n';
+    }
+  }
+  if (a.kind == "sensitivity") {
+    // Table 3.5: COV (%) of each property's point means over each one-at-a-time sweep; Fig 3.8:
+    // each property normalised by its base-point value against the swept value over its base.
+    std::map<std::string, std::vector<std::size_t>> sweeps;
+    for (std::size_t i = 0; i < points.size(); ++i)
+      sweeps[points[i].parameters.begin()->first].push_back(i);
+    const std::map<std::string, double> base_value = {{"swept_k_star", 2.0},
+                                                      {"swept_E_star_GPa", 20.0},
+                                                      {"swept_t_MPa", 4.0},
+                                                      {"swept_c_MPa", 40.0},
+                                                      {"swept_phi_b_deg", 35.0}};
+    if (!a.json)
+      std::cout << "COV (%) of the mean over each sweep (thesis Table 3.5)\n  swept          E     "
+                   " nu     UCS      TS\n";
+    std::ofstream csv(out + "/sensitivity_cov.csv");
+    csv << "swept,E_cov,nu_cov,UCS_cov,TS_cov\n";
+    for (const auto& [param, idx] : sweeps) {
+      std::array<double, 4> cov{};
+      std::vector<Series> curves;
+      std::size_t at_base = idx.front();
+      for (std::size_t i : idx)
+        if (points[i].parameters.begin()->second == base_value.at(param)) at_base = i;
+      for (int k = 0; k < 4; ++k) {
+        std::vector<double> means;
+        Series s{kProps[k], {}, {}};
+        for (std::size_t i : idx) {
+          if (!std::isfinite(summary[i][k].mean)) continue;
+          means.push_back(summary[i][k].mean);
+          s.x.push_back(points[i].parameters.begin()->second / base_value.at(param));
+          s.y.push_back(summary[i][k].mean / summary[at_base][k].mean);
+        }
+        cov[k] = 100 * summarise(means).cov;
+        curves.push_back(s);
+      }
+      const std::string short_name = param.substr(6);
+      csv << short_name << ',' << cov[2] << ',' << cov[3] << ',' << cov[0] << ',' << cov[1] << '\n';
+      report["cov_percent"][short_name] = {
+          {"E", cov[2]}, {"nu", cov[3]}, {"UCS", cov[0]}, {"TS", cov[1]}};
+      if (!a.json)
+        std::cout << fmt::format("  {:<11} {:6.2f}  {:6.2f}  {:6.2f}  {:6.2f}\n", short_name,
+                                 cov[2], cov[3], cov[0], cov[1]);
+      write_svg_plot(out + "/sensitivity_" + short_name + ".svg", curves,
+                     {"One-at-a-time sweep of " + short_name + " (normalised at the base point)",
+                      short_name + " / base value", "property / value at the base point", false});
+    }
+  } else if (a.kind == "resolution" || a.kind == "elements") {
+    const bool res = a.kind == "resolution";
+    std::vector<Series> cov_curves;
+    if (!a.json)
+      std::cout << (res ? "  w/d" : "  N_r")
+                << "   UCS [MPa] (COV)   TS [MPa] (COV)    E [GPa] (COV)     nu (COV)\n";
+    std::optional<double> recommended;
+    for (int k = 0; k < 4; ++k) cov_curves.push_back({kProps[k], {}, {}, false});
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const double x = points[i].parameters.begin()->second;
+      bool all = true;
+      std::string line = fmt::format("  {:>3g}", x);
+      for (int k = 0; k < 4; ++k) {
+        line += fmt::format("   {:8.4g} ({:4.1f} %)", summary[i][k].mean, 100 * summary[i][k].cov);
+        cov_curves[k].x.push_back(x);
+        cov_curves[k].y.push_back(100 * summary[i][k].cov);
+        all &= summary[i][k].cov <= 0.05;
+      }
+      if (res && all && !recommended) recommended = x;
+      if (!a.json) std::cout << line << "\n";
+    }
+    if (res) {
+      report["recommended_width_over_d"] = recommended ? nlohmann::json(*recommended) : nullptr;
+      if (!a.json)
+        std::cout << (recommended
+                          ? fmt::format("smallest w/d with every COV <= 5 %: {:g}\n", *recommended)
+                          : std::string("no w/d reached COV <= 5 % for every property\n"));
+      write_svg_plot(out + "/resolution_cov.svg", cov_curves,
+                     {"Resolution: COV over realisations (thesis Fig 3.7)", "w/d",
+                      "COV over realisations [%]", false});
+    } else {
+      write_svg_plot(out + "/elements_cov.svg", cov_curves,
+                     {"Elements per flat joint: COV over realisations", "N_r",
+                      "COV over realisations [%]", false});
+    }
+  } else if (!a.json) {
+    std::cout << fmt::format("{} design points; fit them with `rockcal regress --study {}`\n",
+                             points.size(), name);
+  }
+  if (a.json) {
+    std::cout << report.dump(2) << "\n";
+  } else {
+    std::cout << fmt::format(
+        "study {} ({} points x {} realisations, {} runs not lab values); "
+        "wrote {}/{}_runs.csv, {}_summary.csv and plots\n",
+        name, points.size(), realisations, failed, out, a.kind, a.kind);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app) {
+  CLI::App* sweep = app.add_subcommand("sweep", "Studies of the model, stored and resumable");
+  sweep->require_subcommand(1);
+  for (const char* kind : {"sensitivity", "resolution", "elements", "design"}) {
+    auto a = std::make_shared<SweepArgs>();
+    a->kind = kind;
+    const std::string k = kind;
+    CLI::App* c = sweep->add_subcommand(
+        kind, k == "sensitivity"  ? "one-at-a-time sweeps around the Table 3.4 base point"
+              : k == "resolution" ? "COV against w/d over realisations (Fig 3.7)"
+              : k == "elements"   ? "N_r 1..6 (Table 3.2)"
+                                  : "Latin-hypercube design over k*, E*, t, c/t, phi_b");
+    c->add_option("--scene", a->scene, "base scene (default: the Table 3.4 base point)")
+        ->check(CLI::ExistingFile);
+    c->add_option("--wd", a->width_over_d, "w/d of the specimens (default 20; resolution: n/a)");
+    c->add_option("--realisations", a->realisations, "specimens per point");
+    if (k == "resolution")
+      c->add_option("--w-over-d", a->w_over_d, "w/d values (default 5,10,15,20,30,45,60)")
+          ->delimiter(',');
+    if (k == "design") {
+      c->add_option("--count", a->count, "design points (default 85, as the thesis)");
+      c->add_option("--design-seed", a->design_seed, "seed of the Latin hypercube");
+    }
+    c->add_option("--jobs", a->jobs, "runs in parallel (default: one per core)");
+    c->add_option("--out", a->out, "output folder (default out/sweep_<kind>)");
+    c->add_option("--db", a->db, "run store (default $ROCKCAL_DB or ./rockcal.db)");
+    c->add_flag("--no-db", a->no_db, "do not use the run store");
+    c->add_flag("--json", a->json, "print the summary as JSON");
+    c->add_flag("--no-progress", a->no_progress, "no progress line");
+    c->callback([a] { execute(*a); });
+  }
+}
+
+}  // namespace rockcal::cli

@@ -1,0 +1,119 @@
+// The calibration loop on tiny specimens: it must find micro-parameters that reproduce a target
+// the solver itself produced (so the answer exists), within its tolerance and budget, and say
+// when it cannot.
+#include "rockcal/calibrate/calibration.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "rockcal/calibrate/run_cache.hpp"
+#include "rockcal/db/run_store.hpp"
+
+namespace rockcal::calibrate {
+namespace {
+
+Rock tiny_rock() {
+  Rock r;
+  r.name = "synthetic";
+  r.width_over_d = 8;
+  r.realisations = 2;
+  r.tolerance = 0.03;
+  r.budget_runs = 40;
+  r.budget_minutes = 10;
+  r.phi_b_deg = 35;
+  return r;
+}
+
+// The mean UCS, TS, E, nu the solver gives for `micro` on the rock's calibration seeds.
+regress::MacroProperties solver_target(const Rock& rock, const regress::MicroParameters& micro) {
+  std::vector<Scene> scenes;
+  for (int s = 1; s <= rock.realisations; ++s)
+    scenes.push_back(rock_scene(Scene{}, rock, micro, std::uint64_t(s)));
+  const auto done = run_batch(scenes, "", 2, "target", true);
+  regress::MacroProperties m;
+  for (const SceneRuns& sr : done) {
+    m.ucs_MPa += *stored_value(sr.runs[0].record, "UCS_MPa") / double(done.size());
+    m.E_GPa += *stored_value(sr.runs[0].record, "E_GPa") / double(done.size());
+    m.nu += *stored_value(sr.runs[0].record, "nu") / double(done.size());
+    m.ts_MPa += *stored_value(sr.runs[1].record, "TS_MPa") / double(done.size());
+  }
+  return m;
+}
+
+TEST(Calibration, ConvergesOnATargetTheSolverMade) {
+  Rock rock = tiny_rock();
+  const regress::MicroParameters truth{3.0, 30.0, 10.0, 40.0};
+  rock.target = solver_target(rock, truth);
+  CalibrationRequest req;
+  req.rock = rock;
+  req.relations = regress::paper_relations();
+  req.workers = 2;
+  req.progress = false;
+  const std::string db = (std::filesystem::temp_directory_path() / "rockcal_calibration_test.db");
+  std::filesystem::remove(db);
+  req.store_path = db;
+  const CalibrationReport rep = calibrate_rock(req);
+  ASSERT_EQ(rep.status, "calibrated") << rep.message;
+  for (int k = 0; k < 4; ++k)
+    EXPECT_LE(std::fabs(rep.verification.properties[k].relative_error), rock.tolerance)
+        << kPropertyNames[k];
+  EXPECT_LE(rep.runs, rock.budget_runs);
+  EXPECT_GE(rep.history.size(), 1u);
+  // Every run is in the store and in the calibration's study; the held-out seeds are fresh.
+  db::RunStore store(db);
+  const auto study = store.find_study(rep.study);
+  ASSERT_TRUE(study.has_value());
+  EXPECT_EQ(long(store.study_runs(*study).size()), store.run_count());
+  for (auto s : rep.held_out.seeds)
+    for (auto v : rep.verification.seeds) EXPECT_NE(s, v);
+  // The same request again reuses every run: same answer, nothing recomputed.
+  const long runs = store.run_count();
+  const CalibrationReport again = calibrate_rock(req);
+  EXPECT_EQ(store.run_count(), runs);
+  EXPECT_EQ(again.verification.micro.c_MPa, rep.verification.micro.c_MPa);
+  std::filesystem::remove(db);
+}
+
+TEST(Calibration, UnreachableTargetStopsBeforeAnyRun) {
+  Rock rock = tiny_rock();
+  rock.target = {200.0, 1.0, 30.0, 0.45};  // UCS/TS 200 and nu 0.45: beyond the relations
+  CalibrationRequest req;
+  req.rock = rock;
+  req.relations = regress::paper_relations();
+  req.progress = false;
+  const CalibrationReport rep = calibrate_rock(req);
+  EXPECT_EQ(rep.status, "unreachable");
+  EXPECT_TRUE(rep.history.empty());
+  EXPECT_EQ(rep.runs, 0);
+  EXPECT_FALSE(rep.message.empty());
+}
+
+TEST(Calibration, BudgetThatAllowsOneIterationReportsTheMiss) {
+  Rock rock = tiny_rock();
+  rock.target = {60.0, 5.0, 20.0, 0.2};
+  rock.tolerance = 1e-4;  // unreachable precision with two realisations
+  rock.budget_runs = 8;   // one verification (4 runs) + the held-out check (4 runs)
+  CalibrationRequest req;
+  req.rock = rock;
+  req.relations = regress::paper_relations();
+  req.workers = 2;
+  req.progress = false;
+  const CalibrationReport rep = calibrate_rock(req);
+  EXPECT_EQ(rep.status, "tolerance_not_met");
+  EXPECT_EQ(rep.history.size(), 1u);
+  EXPECT_EQ(rep.runs, 8);
+  EXPECT_NE(rep.message.find("missed by"), std::string::npos) << rep.message;
+}
+
+TEST(Calibration, PropertyStatsUseStudentT) {
+  const PropertyStats p = property_stats(10.0, {9.0, 10.0, 11.0});
+  EXPECT_DOUBLE_EQ(p.mean, 10.0);
+  EXPECT_NEAR(p.cov, 0.1, 1e-12);
+  EXPECT_NEAR(p.ci_high - p.mean, 4.303 * 1.0 / std::sqrt(3.0), 1e-9);
+  EXPECT_DOUBLE_EQ(p.relative_error, 0.0);
+}
+
+}  // namespace
+}  // namespace rockcal::calibrate
