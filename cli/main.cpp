@@ -59,6 +59,29 @@ int main(int argc, char** argv) {
       std::cerr << "rockcal: unknown command \"" << argv[1] << "\" (commands: " << names << ")\n";
       return 3;
     }
+    // Inside a command with subcommands of its own (sweep), name it and what it accepts.
+    CLI::App* deepest = &app;
+    std::string path = "rockcal";
+    for (bool descended = true; descended;) {
+      descended = false;
+      for (CLI::App* sub : deepest->get_subcommands())
+        if (sub->parsed()) {
+          deepest = sub;
+          path += " " + sub->get_name();
+          descended = true;
+          break;
+        }
+    }
+    if (deepest != &app && !deepest->get_subcommands({}).empty()) {
+      std::string kinds;
+      for (const CLI::App* sub : deepest->get_subcommands({}))
+        kinds += (kinds.empty() ? "" : ", ") + sub->get_name();
+      std::string words;
+      for (const std::string& w : deepest->remaining()) words += " \"" + w + "\"";
+      std::cerr << path << ": " << e.what() << (words.empty() ? "" : "; not a command:" + words)
+                << " (commands: " << kinds << ")\n";
+      return 3;
+    }
     app.exit(e);  // prints the parse error and the usage hint
     return 3;     // every refusal of input exits 3, CLI11's parse errors included
   } catch (const rockcal::db::StoreOpenError& e) {

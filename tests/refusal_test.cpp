@@ -189,6 +189,19 @@ const Refusal kCases[] = {
   {"calibrate_db_not_sqlite", "calibrate --rock {data}/rocks/granite.toml --db {in} --out {out}", "not a SQLite database", "plain text\n"},
   {"calibrate_unreachable_nu", "calibrate --rock {in} --db {db} --out {out}", "outside what the model produces", ROCK_HEAD "ucs_MPa = 100.0\nts_MPa = 10.0\nE_GPa = 30.0\nnu = 0.45\n", 4},
   {"calibrate_unreachable_ratio", "calibrate --rock {in} --db {db} --out {out}", "UCS/TS = 100", ROCK_HEAD "ucs_MPa = 100.0\nts_MPa = 1.0\nE_GPa = 30.0\nnu = 0.25\n", 4},
+  // sweep and regress
+  {"sweep_no_kind", "sweep --out {out}", "sweep"},
+  {"sweep_unknown_kind", "sweep everything --out {out}", "everything"},
+  {"sweep_design_count", "sweep design --count 1 --out {out}", "--count"},
+  {"sweep_resolution_wd", "sweep resolution --w-over-d 1,10 --out {out}", "--w-over-d"},
+  {"sweep_realisations", "sweep sensitivity --realisations -1 --out {out}", "--realisations"},
+  {"sweep_wd_nan", "sweep elements --wd nan --out {out}", "--wd"},
+  {"sweep_jobs", "sweep elements --jobs -2 --out {out}", "--jobs"},
+  {"sweep_scene_bad", "sweep elements --scene {in} --out {out}", "flat_joint.friction", "[flat_joint]\nfriction = -1.0\n"},
+  {"sweep_db_not_sqlite", "sweep elements --db {in} --out {out}", "not a SQLite database", "plain text\n"},
+  {"regress_no_study", "regress --out {out}/c.toml", "--study"},
+  {"regress_study_missing", "regress --study nosuch --db {db} --out {out}/c.toml", "no such study"},
+  {"regress_store_missing", "regress --study s --db {dir}/none.db --out {out}/c.toml", "no such run store"},
   // envelope
   {"envelope_wd", "envelope --wd 1 --out {out}", "--wd"},
   {"envelope_seeds_zero", "envelope --seeds 0 --out {out}", "--seeds"},
@@ -318,7 +331,7 @@ TEST(RefusalTable, CoversEveryCommandWithAtLeastSixtyCases) {
   }
   EXPECT_GE(std::size(kCases), 60u);
   for (const char* command : {"run", "bench", "jaeger", "damage", "dynamic", "fit", "invert",
-                              "parity", "envelope", "calibrate"})
+                              "parity", "envelope", "calibrate", "sweep", "regress"})
     EXPECT_TRUE(commands.count(command)) << command;
 }
 
