@@ -15,6 +15,7 @@
 #include "plot.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "rockcal/regress/fit.hpp"
+#include "rockcal/regress/inversion.hpp"
 #include "rockcal_version.h"
 #include "scene_file.hpp"
 
@@ -109,7 +110,19 @@ void execute(const RegressArgs& a) {
     for (std::size_t k = 0; k < r.fit.coefficients.size(); ++k)
       std::cout << fmt::format(" {}={:.4g}(+-{:.2g})", info.coefficients[k], r.fit.coefficients[k],
                                r.fit.standard_errors[k]);
-    std::cout << "\n";
+    // How far the thesis' coefficients (fitted on PFC2D) are from these runs, same data.
+    const regress::Relations paper = regress::paper_relations();
+    const regress::Relation& theirs = r.table == std::string("poisson")   ? paper.poisson
+                                      : r.table == std::string("modulus") ? paper.modulus
+                                      : r.table == std::string("tensile") ? paper.tensile
+                                                                          : paper.ucs;
+    std::vector<double> thesis_pred;
+    for (const auto& x : r.data.x)
+      thesis_pred.push_back(regress::evaluate(theirs.model, theirs.coefficients, x));
+    const double thesis_aarep = regress::aarep(r.data.y, thesis_pred);
+    std::cout << fmt::format("   (thesis coefficients on these runs: AAREP {:.2f} %)\n",
+                             100 * thesis_aarep);
+    f << "# thesis coefficients on the same runs: AAREP = " << 100 * thesis_aarep << " %\n";
     Series obs{"runs", r.data.y, r.fit.predicted, true};
     const double lo = *std::min_element(r.data.y.begin(), r.data.y.end());
     const double hi = *std::max_element(r.data.y.begin(), r.data.y.end());

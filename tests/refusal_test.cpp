@@ -2,11 +2,13 @@
 // file and key, and leaves the run store and --out exactly as they were (no new file either).
 // Each case runs the real rockcal executable in a fresh folder holding a store with one run.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -320,6 +322,60 @@ TEST(StoredRuns, AReusedRunStillWritesItsSpecimenVtk) {
   EXPECT_TRUE(fs::exists(dir / "second" / "tiny_ucs_specimen.vtk"));
   EXPECT_EQ(slurp(dir / "first" / "tiny_ucs_specimen.vtk"),
             slurp(dir / "second" / "tiny_ucs_specimen.vtk"));  // the same run, recomputed
+  fs::remove_all(dir);
+}
+
+TEST(Studies, ASweepKilledMidwayResumesWithoutDuplicateOrPartialRuns) {
+  // kill -9 a sweep once some runs are stored, run it again: every run exactly once, whole, and
+  // the runs stored before the kill kept (not recomputed).
+  const fs::path dir = fs::temp_directory_path() / ("rockcal_resume_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string db = (dir / "store.db").string();
+  const std::string sweep = std::string(ROCKCAL_EXE) +
+                            " sweep elements --wd 6 --realisations 2 --jobs 2 --no-progress --db " +
+                            db + " --out " + (dir / "out").string() + " >/dev/null 2>&1";
+  const pid_t child = fork();
+  if (child == 0) {
+    execl("/bin/sh", "sh", "-c", ("exec " + sweep).c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  long stored = 0;
+  for (int i = 0; i < 600 && stored < 4; ++i) {  // up to 60 s for the first runs
+    usleep(100000);
+    if (!fs::exists(db)) continue;
+    try {
+      rockcal::db::RunStore probe(db);
+      stored = probe.run_count();
+    } catch (const std::exception&) {
+    }
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_GE(stored, 4) << "the sweep stored nothing in time";
+  std::map<std::string, std::string> before;  // key -> created_at of the runs stored pre-kill
+  {
+    rockcal::db::RunStore store(db);
+    const auto id = store.find_study("sweep/elements/wd6/R2");
+    ASSERT_TRUE(id.has_value());
+    for (const std::string& key : store.study_runs(*id)) before[key] = store.find(key)->created_at;
+  }
+  ASSERT_EQ(std::system(sweep.c_str()), 0);
+  rockcal::db::RunStore store(db);
+  const auto id = store.find_study("sweep/elements/wd6/R2");
+  const auto keys = store.study_runs(*id);
+  EXPECT_EQ(keys.size(), 24u);  // 6 N_r x 2 seeds x (UCS + tension)
+  EXPECT_EQ(store.run_count(), 24);
+  EXPECT_EQ(std::set<std::string>(keys.begin(), keys.end()).size(), keys.size());
+  for (const std::string& key : keys) {
+    const auto run = store.find(key);
+    ASSERT_TRUE(run.has_value());
+    EXPECT_FALSE(run->results.empty()) << key;  // whole: results and curve with the row
+    EXPECT_FALSE(run->curves.empty()) << key;
+  }
+  for (const auto& [key, created] : before)
+    EXPECT_EQ(store.find(key)->created_at, created) << key << " was recomputed";
   fs::remove_all(dir);
 }
 
