@@ -12,7 +12,7 @@ void add_fit_commands(CLI::App& app);    // fit, invert
 void add_parity_command(CLI::App& app);
 void add_envelope_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
-void add_sweep_command(CLI::App& app);    // sweep sensitivity|resolution|elements|design
+void add_sweep_command(CLI::App& app);  // sweep sensitivity|resolution|elements|design
 void add_regress_command(CLI::App& app);
 
 }  // namespace rockcal::cli

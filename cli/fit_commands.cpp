@@ -23,6 +23,7 @@
 #include "rockcal/regress/fit.hpp"
 #include "rockcal/regress/inversion.hpp"
 #include "scene_file.hpp"
+#include "study_lookup.hpp"
 
 namespace rockcal::cli {
 namespace {
@@ -114,14 +115,9 @@ void run_fit(const FitArgs& a) {
     cols = read_columns(a.csv, names);
     if (dataset.empty()) dataset = a.csv;
   } else if (!a.study.empty()) {
-    const std::string path = a.db.empty() ? db::RunStore::default_path() : a.db;
-    if (!std::filesystem::exists(path))
-      throw InputError("--db " + path + ": no such run store, so no study " + a.study);
-    db::RunStore store(path);
-    const auto id = store.find_study(a.study);
-    if (!id) throw InputError("--study " + a.study + ": no such study in " + path);
-    for (const std::string& key : store.study_runs(*id)) {
-      const auto run = store.find(key);
+    const OpenStudy study = open_study(a.db, a.study);
+    for (const std::string& key : study.store->study_runs(study.id)) {
+      const auto run = study.store->find(key);
       bool complete = true;
       for (const auto& n : names) complete &= run->results.count(n) > 0;
       if (!complete) continue;

@@ -21,6 +21,7 @@
 #include "output_dir.hpp"
 #include "parity_cases.hpp"
 #include "plot.hpp"
+#include "rockcal/calibrate/calibration.hpp"
 #include "rockcal_version.h"
 #include "scene_file.hpp"
 
@@ -52,17 +53,9 @@ struct Summary {
 };
 
 Summary summarise(const std::vector<double>& v, double reference) {
-  Summary s;
-  s.count = int(v.size());
-  if (v.empty()) return s;
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  s.mean = sum / double(v.size());
-  double ss = 0.0;
-  for (double x : v) ss += (x - s.mean) * (x - s.mean);
-  s.cov = v.size() > 1 ? std::sqrt(ss / double(v.size() - 1)) / std::fabs(s.mean) : 0.0;
-  s.error = (s.mean - reference) / reference;
-  return s;
+  if (v.empty()) return {};
+  const calibrate::PropertyStats p = calibrate::property_stats(reference, v);
+  return {p.mean, p.cov, p.relative_error, int(v.size())};
 }
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }

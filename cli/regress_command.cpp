@@ -18,6 +18,7 @@
 #include "rockcal/regress/inversion.hpp"
 #include "rockcal_version.h"
 #include "scene_file.hpp"
+#include "study_lookup.hpp"
 
 namespace rockcal::cli {
 namespace {
@@ -35,18 +36,15 @@ struct Relation {
 };
 
 void execute(const RegressArgs& a) {
-  const std::string path = a.db.empty() ? db::RunStore::default_path() : a.db;
-  if (!std::filesystem::exists(path))
-    throw InputError("--db " + path + ": no such run store, so no study " + a.study);
-  db::RunStore store(path);
-  const auto id = store.find_study(a.study);
-  if (!id) throw InputError("--study " + a.study + ": no such study in " + path);
+  const OpenStudy study = open_study(a.db, a.study);
+  db::RunStore& store = *study.store;
+  const std::string& path = study.path;
   Relation rel[] = {{"poisson", "log_linear", "nu", {}, {}},
                     {"modulus", "log_linear", "E/E*", {}, {}},
                     {"tensile", "log_linear", "TS/t", {}, {}},
                     {"ucs", "thesis_ucs", "UCS/c", {}, {}}};
   int lab_values = 0, skipped = 0;
-  for (const std::string& key : store.study_runs(*id)) {
+  for (const std::string& key : store.study_runs(study.id)) {
     const auto run = store.find(key);
     if (!run) continue;
     if (run->status != "completed" && run->status != "strain_limit") {

@@ -15,6 +15,7 @@
 #include "commands.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
+#include "rockcal/calibrate/calibration.hpp"
 #include "rockcal/calibrate/studies.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "scene_file.hpp"
@@ -45,16 +46,8 @@ struct Summary {
   int n = 0;
 };
 Summary summarise(const std::vector<double>& v) {
-  Summary s;
-  s.n = int(v.size());
-  if (v.empty()) return s;
-  double sum = 0;
-  for (double x : v) sum += x;
-  s.mean = sum / double(v.size());
-  double ss = 0;
-  for (double x : v) ss += (x - s.mean) * (x - s.mean);
-  s.cov = v.size() > 1 ? std::sqrt(ss / double(v.size() - 1)) / std::fabs(s.mean) : 0.0;
-  return s;
+  const calibrate::PropertyStats p = calibrate::property_stats(1.0, v);
+  return {p.mean, p.cov, int(v.size())};
 }
 
 // Per point and property: mean and COV over the realisations.
