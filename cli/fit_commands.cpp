@@ -19,6 +19,7 @@
 #include "plot.hpp"
 #include "regress_files.hpp"
 #include "rock_file.hpp"
+#include "rockcal/calibrate/run_cache.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "rockcal/regress/fit.hpp"
 #include "rockcal/regress/inversion.hpp"
@@ -118,6 +119,7 @@ void run_fit(const FitArgs& a) {
     const OpenStudy study = open_study(a.db, a.study);
     for (const std::string& key : study.store->study_runs(study.id)) {
       const auto run = study.store->find(key);
+      if (!run || !calibrate::is_lab_value(run->status)) continue;  // lab values only (README)
       bool complete = true;
       for (const auto& n : names) complete &= run->results.count(n) > 0;
       if (!complete) continue;

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
+#include "rockcal/calibrate/run_cache.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "rockcal/regress/fit.hpp"
 #include "rockcal/regress/inversion.hpp"
@@ -47,7 +48,7 @@ void execute(const RegressArgs& a) {
   for (const std::string& key : store.study_runs(study.id)) {
     const auto run = store.find(key);
     if (!run) continue;
-    if (run->status != "completed" && run->status != "strain_limit") {
+    if (!calibrate::is_lab_value(run->status)) {
       ++skipped;  // only quasi-static lab values are data
       continue;
     }

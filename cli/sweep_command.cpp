@@ -16,6 +16,7 @@
 #include "output_dir.hpp"
 #include "plot.hpp"
 #include "rockcal/calibrate/calibration.hpp"
+#include "rockcal/calibrate/run_cache.hpp"
 #include "rockcal/calibrate/studies.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "scene_file.hpp"
@@ -128,8 +129,7 @@ int execute(const SweepArgs& a) {
   const auto summary = per_point(points, rows);
   int failed = 0;
   for (const StudyRow& r : rows)
-    failed += (r.ucs_status != "completed" && r.ucs_status != "strain_limit") +
-              (r.tension_status != "completed" && r.tension_status != "strain_limit");
+    failed += !calibrate::is_lab_value(r.ucs_status) + !calibrate::is_lab_value(r.tension_status);
   nlohmann::json report{{"study", name},
                         {"store", store_path},
                         {"points", points.size()},

@@ -57,8 +57,7 @@ Verification verify(const CalibrationRequest& req, const regress::MicroParameter
   std::string failures;
   for (std::size_t j = 0; j < done.size(); ++j) {
     for (const LabRun& run : done[j].runs) {
-      const bool ok = run.record.status == "completed" || run.record.status == "strain_limit";
-      if (!ok) {
+      if (!is_lab_value(run.record.status)) {
         failures += fmt::format("{}seed {} {}: {} ({})", failures.empty() ? "" : "; ", seeds[j],
                                 kind_name(run.kind), run.record.status, run.record.message);
         continue;

@@ -185,6 +185,11 @@ std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::st
   return out;
 }
 
+bool is_lab_value(const std::string& status) {
+  return status == solver::to_string(solver::RunStatus::kCompleted) ||
+         status == solver::to_string(solver::RunStatus::kStrainLimit);
+}
+
 std::optional<double> stored_value(const db::RunRecord& record, const char* name) {
   auto it = record.results.find(name);
   if (it == record.results.end()) return std::nullopt;

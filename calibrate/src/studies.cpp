@@ -117,15 +117,12 @@ std::vector<StudyRow> run_study(const std::string& name, const std::vector<Study
     StudyRow& row = rows[j];
     row.ucs_status = ucs.record.status;
     row.tension_status = ten.record.status;
-    const auto lab = [](const LabRun& r) {
-      return r.record.status == "completed" || r.record.status == "strain_limit";
-    };
-    if (lab(ucs)) {
+    if (is_lab_value(ucs.record.status)) {
       row.ucs_MPa = stored_value(ucs.record, "UCS_MPa");
       row.E_GPa = stored_value(ucs.record, "E_GPa");
       row.nu = stored_value(ucs.record, "nu");
     }
-    if (lab(ten)) row.ts_MPa = stored_value(ten.record, "TS_MPa");
+    if (is_lab_value(ten.record.status)) row.ts_MPa = stored_value(ten.record, "TS_MPa");
   }
   return rows;
 }

@@ -44,6 +44,10 @@ std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::st
                                  int workers, const std::string& label, bool quiet,
                                  const std::string& study = "");
 
+// Whether a stored status word marks a quasi-static lab value (completed, strain_limit): the only
+// runs that studies, fits and calibrations use as data.
+bool is_lab_value(const std::string& status);
+
 // A stored result, or nullopt when the run did not measure it.
 std::optional<double> stored_value(const db::RunRecord& record, const char* name);
 
