@@ -6,10 +6,13 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "rockcal/calibrate/cluster.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "scene_file.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_cli(int argc, char** argv) {
   CLI::App app{"rockcal: 2D flat-joint DEM lab tests and micro-parameter calibration"};
   app.require_subcommand(1);
   app.footer(
@@ -84,6 +87,8 @@ int main(int argc, char** argv) {
     }
     app.exit(e);  // prints the parse error and the usage hint
     return 3;     // every refusal of input exits 3, CLI11's parse errors included
+  } catch (const rockcal::calibrate::ClusterStopped& e) {
+    return e.code;  // a worker rank: rank 0 refused the input and printed why
   } catch (const rockcal::db::StoreOpenError& e) {
     std::cerr << "rockcal: store refused: " << e.what() << "\n";
     return 3;
@@ -98,4 +103,40 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+// The command word: the first argument that is not a global flag.
+std::string command_word(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (argv[i][0] != '-') return argv[i];
+  return "";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using rockcal::calibrate::Cluster;
+  try {
+    Cluster::start(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "rockcal: " << e.what() << "\n";
+    return 3;
+  }
+  const Cluster& cluster = Cluster::get();
+  int code = 0;
+  if (cluster.distributed() && command_word(argc, argv) != "sweep") {
+    // Only studies are spread over ranks; anything else would run N times against one store.
+    if (cluster.coordinator())
+      std::cerr << "rockcal: only `rockcal sweep ...` runs under mpirun (" << cluster.size()
+                << " ranks here); run `rockcal " << command_word(argc, argv)
+                << "` without mpirun\n";
+    code = 3;
+  } else {
+    // Worker ranks say nothing of their own: rank 0 reports for the job.
+    if (!cluster.coordinator()) std::cerr.setstate(std::ios::failbit);
+    code = run_cli(argc, argv);
+    std::cerr.clear();
+  }
+  Cluster::finish(code);
+  return code;
 }

@@ -16,6 +16,7 @@
 #include "output_dir.hpp"
 #include "plot.hpp"
 #include "rockcal/calibrate/calibration.hpp"
+#include "rockcal/calibrate/cluster.hpp"
 #include "rockcal/calibrate/run_cache.hpp"
 #include "rockcal/calibrate/studies.hpp"
 #include "rockcal/db/run_store.hpp"
@@ -115,16 +116,22 @@ int execute(const SweepArgs& a) {
     validate_scene(p.scene);
   }
   const std::string out = a.out.empty() ? "out/sweep_" + a.kind : a.out;
-  prepare_output_dir("--out", out);
+  // Under mpirun every rank got here with the same validated input; rank 0 alone writes files and
+  // the store, the others only compute runs (calibrate/cluster.hpp).
+  calibrate::Cluster& cluster = calibrate::Cluster::get();
+  cluster.expect_batch();
+  if (cluster.coordinator()) prepare_output_dir("--out", out);
   const std::string store_path =
       a.no_db ? std::string() : (a.db.empty() ? db::RunStore::default_path() : a.db);
   const int workers = a.jobs > 0 ? a.jobs : int(std::max(1u, std::thread::hardware_concurrency()));
   std::string name =
       fmt::format("sweep/{}/wd{:g}/R{}", a.kind, base.specimen.width_over_d, realisations);
   if (a.kind == "design") name += fmt::format("/n{}/seed{}", a.count, a.design_seed);
+  if (a.kind == "resolution") name += fmt::format("/wd{:g}", fmt::join(a.w_over_d, "-"));
   if (!a.scene.empty()) name += "/" + a.scene;
   const std::vector<StudyRow> rows =
       calibrate::run_study(name, points, realisations, store_path, workers, a.no_progress);
+  if (!cluster.coordinator()) return 0;
   write_rows(out + "/" + a.kind + "_runs.csv", points, rows);
   const auto summary = per_point(points, rows);
   int failed = 0;
@@ -134,7 +141,8 @@ int execute(const SweepArgs& a) {
                         {"store", store_path},
                         {"points", points.size()},
                         {"realisations", realisations},
-                        {"runs_not_lab_values", failed}};
+                        {"runs_not_lab_values", failed},
+                        {"mpi_ranks", cluster.size()}};
   {
     std::ofstream csv(out + "/" + a.kind + "_summary.csv");
     for (const auto& [n, _] : points.front().parameters) csv << n << ',';
@@ -233,10 +241,14 @@ int execute(const SweepArgs& a) {
   if (a.json) {
     std::cout << report.dump(2) << "\n";
   } else {
+    const std::string where =
+        cluster.distributed() ? fmt::format("; computed on {} MPI worker rank{}, stored by rank 0",
+                                            cluster.size() - 1, cluster.size() > 2 ? "s" : "")
+                              : "";
     std::cout << fmt::format(
-        "study {} ({} points x {} realisations, {} runs not lab values); "
+        "study {} ({} points x {} realisations, {} runs not lab values{}); "
         "wrote {}/{}_runs.csv, {}_summary.csv and plots\n",
-        name, points.size(), realisations, failed, out, a.kind, a.kind);
+        name, points.size(), realisations, failed, where, out, a.kind, a.kind);
   }
   return 0;
 }

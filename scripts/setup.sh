@@ -5,7 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 pkgs=(build-essential cmake pkg-config libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev
       libtomlplusplus-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
-      libceres-dev libnlopt-cxx-dev libsqlite3-dev libomp-dev clang-format)
+      libceres-dev libnlopt-cxx-dev libsqlite3-dev libomp-dev libopenmpi-dev openmpi-bin
+      clang-format)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

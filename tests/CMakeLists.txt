@@ -38,3 +38,13 @@ gtest_discover_tests(refusal_tests DISCOVERY_TIMEOUT 60)
 add_executable(calibrate_tests calibration_test.cpp)
 target_link_libraries(calibrate_tests PRIVATE rockcal_calibrate GTest::gtest_main)
 gtest_discover_tests(calibrate_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# Studies under mpirun with several ranks on this machine (needs Open MPI: scripts/setup.sh).
+if(ROCKCAL_HAVE_MPI)
+  add_executable(mpi_tests mpi_test.cpp)
+  target_link_libraries(mpi_tests PRIVATE rockcal_db GTest::gtest_main)
+  add_dependencies(mpi_tests rockcal)
+  target_compile_definitions(mpi_tests PRIVATE ROCKCAL_EXE="$<TARGET_FILE:rockcal>"
+                             MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  gtest_discover_tests(mpi_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()

@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cstdio>
 
+#include "batch_internal.hpp"
+#include "rockcal/calibrate/cluster.hpp"
 #include "rockcal_version.h"
 
 namespace rockcal::calibrate {
@@ -70,7 +72,23 @@ db::RunRecord to_record(const solver::LabResult& r, const solver::Specimen& sp, 
   return rec;
 }
 
+// The scene as one lab test of `kind` keys it: thread count and logging do not change the numbers,
+// so they are not in the key.
+Scene keyed_scene(const Scene& scene, solver::LabTestKind kind) {
+  Scene keyed = scene;
+  keyed.loading.kind = kind;
+  keyed.run.threads = 1;
+  keyed.run.progress = false;
+  keyed.run.record_cracks = false;
+  return keyed;
+}
+
 }  // namespace
+
+std::string lab_run_key(const Scene& scene, solver::LabTestKind kind) {
+  return db::run_key(canonical_inputs(keyed_scene(scene, kind)), scene.specimen.seed,
+                     ROCKCAL_VERSION);
+}
 
 const char* kind_name(solver::LabTestKind k) {
   return k == solver::LabTestKind::kUniaxialCompression ? "ucs" : "tension";
@@ -85,14 +103,8 @@ SceneRuns run_scene_tests(const Scene& scene, const std::vector<solver::LabTestK
     return *out.specimen;
   };
   for (auto kind : kinds) {
-    solver::LoadingOptions loading = scene.loading;
-    loading.kind = kind;
-    // The key covers everything that changes the numbers; thread count and logging do not.
-    Scene keyed = scene;
-    keyed.loading = loading;
-    keyed.run.threads = 1;
-    keyed.run.progress = false;
-    keyed.run.record_cracks = false;
+    const Scene keyed = keyed_scene(scene, kind);
+    const solver::LoadingOptions& loading = keyed.loading;
     const std::string inputs = scene_to_toml(keyed);
     LabRun run{kind,  db::run_key(canonical_inputs(keyed), scene.specimen.seed, ROCKCAL_VERSION),
                {},    false,
@@ -121,6 +133,8 @@ SceneRuns run_scene_tests(const Scene& scene, const std::vector<solver::LabTestK
 std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::string& store_path,
                                  int workers, const std::string& label, bool quiet,
                                  const std::string& study) {
+  if (Cluster::get().distributed())
+    return detail::run_batch_distributed(scenes, store_path, label, quiet, study);
   // One job per lab test, UCS tests first: they are the long ones, so the tension tests fill the
   // gaps (3 specimens on 2 cores finish in ~2 UCS times instead of 2 UCS + 2 tension times). Each
   // job makes its own specimen (genesis is ~5 % of a UCS test).
@@ -134,8 +148,7 @@ std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::st
     db::RunStore check(store_path);  // refuse a bad store before any work
     if (!study.empty()) check.create_study(study, "{}");
   }
-  const auto start = std::chrono::steady_clock::now();
-  int finished = 0;
+  detail::BatchProgress progress(label, jobs.size(), quiet);
   const int threads = std::max(1, std::min<int>(workers, int(jobs.size())));
   // The UCS tests of the last round (3 specimens on 2 workers: the third) would run alone on one
   // core while the other finishes the short tension tests and then idles: give them every core
@@ -160,21 +173,10 @@ std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::st
         store->add_to_study(*study_id, part.runs.front().key);
       parts[j][k] = std::move(part);
 #pragma omp critical(batch_progress)
-      {
-        ++finished;
-        if (!quiet) {
-          const double elapsed =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-          const double rate = finished / std::max(elapsed, 1e-9);
-          std::fprintf(stderr, "\r[%s] %d/%zu runs  %.2f runs/min  time left ~%.0f s   ",
-                       label.c_str(), finished, jobs.size(), 60.0 * rate,
-                       double(jobs.size() - finished) / std::max(rate, 1e-12));
-          std::fflush(stderr);
-        }
-      }
+      progress.finished_one();
     }
   }
-  if (!quiet) std::fprintf(stderr, "\n");
+  progress.end();
   std::vector<SceneRuns> out(scenes.size());
   for (std::size_t j = 0; j < scenes.size(); ++j) {
     for (auto& part : parts[j]) {

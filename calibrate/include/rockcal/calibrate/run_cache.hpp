@@ -30,6 +30,10 @@ struct SceneRuns {
   std::optional<solver::Specimen> specimen;  // generated only if some test was computed
 };
 
+// The content key one lab test of the scene is stored under: every input that changes the
+// numbers at full precision, the seed and the code version.
+std::string lab_run_key(const Scene& scene, solver::LabTestKind kind);
+
 // Runs each test of `kinds` on the scene's specimen (one specimen shared by all of them), or
 // reuses the stored run. store may be null (always compute, nothing stored).
 SceneRuns run_scene_tests(const Scene& scene, const std::vector<solver::LabTestKind>& kinds,
@@ -40,6 +44,10 @@ SceneRuns run_scene_tests(const Scene& scene, const std::vector<solver::LabTestK
 // store when store_path is empty); each finished run is stored at once (and added to `study` when
 // given), so an interrupted batch loses only the runs in flight and a rerun skips what is stored.
 // Prints a progress line (runs done, rate, time left) unless quiet. out[j].runs = {UCS, tension}.
+// Under mpirun with several ranks (Cluster::get().distributed()) rank 0 alone opens the store and
+// hands the runs not yet stored to the other ranks, which compute them on threads_per_rank()
+// threads each and send the records back; the same inputs give the same stored records as the
+// worker pool. Every rank must call it with the same scenes; the workers get an empty result.
 std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::string& store_path,
                                  int workers, const std::string& label, bool quiet,
                                  const std::string& study = "");
