@@ -111,6 +111,15 @@ int execute(const RunArgs& a) {
   if (store) report["store"] = store->path();
   int rc = 0;
   SceneRuns done = run_scene_tests(scene, kinds, store ? &*store : nullptr);
+  if (store) {
+    // A run is a one-run study: every run of this name is in study run/<name>, so a series of
+    // trials can be listed and fitted (`fit --study run/<name>`) like a sweep.
+    const std::string study = "run/" + base;
+    const long id = store->create_study(study, "{}");
+    for (const LabRun& run : done.runs)
+      if (run.record.status != "genesis_failed") store->add_to_study(id, run.key);
+    report["study"] = study;
+  }
   for (const LabRun& run : done.runs) {
     const auto kind = run.kind;
     const db::RunRecord& rec = run.record;
@@ -196,6 +205,9 @@ int execute(const RunArgs& a) {
     }
     std::cout << "     curve: " << stem << "_curve.csv (.svg), specimen: " << vtk << "\n";
   }
+  if (store && !a.json)
+    std::cout << fmt::format("     study: {} in {}\n", report["study"].get<std::string>(),
+                             store->path());
   if (report.contains("ucs") && report.contains("tension") &&
       report["ucs"]["UCS_MPa"].is_number() && report["tension"]["TS_MPa"].is_number())
     report["UCS_over_TS"] =
@@ -252,7 +264,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--test", args->test, "ucs, tension or both (default: the scene's test.kind)")
       ->check(CLI::IsMember({"ucs", "tension", "both"}));
   cmd->add_option("--out", args->out_dir, "output directory for CSV/SVG/VTK/JSON");
-  cmd->add_option("--name", args->name, "base name of output files (default: scene file stem)");
+  cmd->add_option("--name", args->name,
+                  "base name of output files and of the study run/<name> that holds the runs "
+                  "(default: scene file stem)");
   cmd->add_option("--seed", args->seed, "specimen seed (overrides specimen.seed)");
   cmd->add_option("--wd", args->width_over_d, "width over median diameter (overrides)");
   cmd->add_option("--threads", args->threads, "threads inside the run");

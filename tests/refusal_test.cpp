@@ -325,6 +325,35 @@ TEST(StoredRuns, AReusedRunStillWritesItsSpecimenVtk) {
   fs::remove_all(dir);
 }
 
+TEST(StoredRuns, EveryRunIsInTheOneRunStudyOfItsName) {
+  // `rockcal run` goes through the study path: its runs are in study run/<name>, each once, so
+  // trials under one name can be listed and fitted like a sweep.
+  const fs::path dir =
+      fs::temp_directory_path() / ("rockcal_run_study_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "tiny.toml") << "[specimen]\nwidth_over_d = 6.0\n";
+  auto run = [&](const std::string& seed) {
+    const std::string cmd = "cd " + dir.string() + " && " + ROCKCAL_EXE +
+                            " run --scene tiny.toml --test both --name trial --db store.db --json "
+                            "--no-progress --seed " +
+                            seed + " --out out >run" + seed + ".json 2>/dev/null";
+    return std::system(cmd.c_str());
+  };
+  ASSERT_EQ(run("1"), 0);
+  ASSERT_EQ(run("2"), 0);
+  ASSERT_EQ(run("2"), 0);  // stored: reused, not added twice
+  EXPECT_NE(slurp(dir / "run1.json").find("\"study\": \"run/trial\""), std::string::npos);
+  rockcal::db::RunStore store((dir / "store.db").string());
+  const auto id = store.find_study("run/trial");
+  ASSERT_TRUE(id.has_value());
+  const auto keys = store.study_runs(*id);
+  EXPECT_EQ(keys.size(), 4u);  // 2 seeds x (UCS + tension)
+  EXPECT_EQ(std::set<std::string>(keys.begin(), keys.end()).size(), keys.size());
+  EXPECT_EQ(store.run_count(), 4);
+  fs::remove_all(dir);
+}
+
 TEST(Studies, ASweepKilledMidwayResumesWithoutDuplicateOrPartialRuns) {
   // kill -9 a sweep once some runs are stored, run it again: every run exactly once, whole, and
   // the runs stored before the kill kept (not recomputed).
