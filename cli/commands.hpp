@@ -14,5 +14,6 @@ void add_envelope_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);  // sweep sensitivity|resolution|elements|design
 void add_regress_command(CLI::App& app);
+void add_study_command(CLI::App& app);  // study cost
 
 }  // namespace rockcal::cli

@@ -42,6 +42,7 @@ int run_cli(int argc, char** argv) {
   rockcal::cli::add_calibrate_command(app);
   rockcal::cli::add_sweep_command(app);
   rockcal::cli::add_regress_command(app);
+  rockcal::cli::add_study_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -124,11 +125,12 @@ int main(int argc, char** argv) {
   }
   const Cluster& cluster = Cluster::get();
   int code = 0;
-  if (cluster.distributed() && command_word(argc, argv) != "sweep") {
+  const std::string command = command_word(argc, argv);
+  if (cluster.distributed() && command != "sweep" && command != "study") {
     // Only studies are spread over ranks; anything else would run N times against one store.
     if (cluster.coordinator())
-      std::cerr << "rockcal: only `rockcal sweep ...` runs under mpirun (" << cluster.size()
-                << " ranks here); run `rockcal " << command_word(argc, argv)
+      std::cerr << "rockcal: only `rockcal sweep ...` and `rockcal study ...` run under mpirun ("
+                << cluster.size() << " ranks here); run `rockcal " << command_word(argc, argv)
                 << "` without mpirun\n";
     code = 3;
   } else {

@@ -204,6 +204,17 @@ const Refusal kCases[] = {
   {"regress_no_study", "regress --out {out}/c.toml", "--study"},
   {"regress_study_missing", "regress --study nosuch --db {db} --out {out}/c.toml", "no such study"},
   {"regress_store_missing", "regress --study s --db {dir}/none.db --out {out}/c.toml", "no such run store"},
+  // study cost
+  {"cost_wd", "study cost --wd 1 --out {out}", "--wd"},
+  {"cost_realisations_zero", "study cost --realisations 0 --out {out}", "--realisations"},
+  {"cost_one_velocity", "study cost --velocity-factors 1 --out {out}", "at least two settings"},
+  {"cost_velocity_negative", "study cost --velocity-factors -1,1 --out {out}", "--velocity-factors"},
+  {"cost_wd_list", "study cost --w-over-d 1,10 --out {out}", "--w-over-d"},
+  {"cost_seeds_zero", "study cost --seeds 0,3 --out {out}", "--seeds"},
+  {"cost_density_below_one", "study cost --density-scaling 0.5,1 --out {out}", "--density-scaling"},
+  {"cost_scene_bad", "study cost --scene {in} --out {out}", "specimen.porosity", "[specimen]\nporosity = 0.9\n"},
+  {"cost_db_not_sqlite", "study cost --db {in} --out {out} --wd 6 --w-over-d 5,6 --seeds 1,2", "not a SQLite database", "plain text\n"},
+  {"study_no_kind", "study --out {out}", "study"},
   // envelope
   {"envelope_wd", "envelope --wd 1 --out {out}", "--wd"},
   {"envelope_seeds_zero", "envelope --seeds 0 --out {out}", "--seeds"},
@@ -416,7 +427,7 @@ TEST(RefusalTable, CoversEveryCommandWithAtLeastSixtyCases) {
   }
   EXPECT_GE(std::size(kCases), 60u);
   for (const char* command : {"run", "bench", "jaeger", "damage", "dynamic", "fit", "invert",
-                              "parity", "envelope", "calibrate", "sweep", "regress"})
+                              "parity", "envelope", "calibrate", "sweep", "regress", "study"})
     EXPECT_TRUE(commands.count(command)) << command;
 }
 

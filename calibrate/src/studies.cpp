@@ -123,6 +123,9 @@ std::vector<StudyRow> run_study(const std::string& name, const std::vector<Study
       row.nu = stored_value(ucs.record, "nu");
     }
     if (is_lab_value(ten.record.status)) row.ts_MPa = stored_value(ten.record, "TS_MPa");
+    for (const LabRun* run : {&ucs, &ten})
+      row.wall_seconds +=
+          run->record.wall_seconds + stored_value(run->record, "genesis_seconds").value_or(0.0);
   }
   return rows;
 }

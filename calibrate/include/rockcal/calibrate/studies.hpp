@@ -24,6 +24,9 @@ struct StudyRow {
   std::uint64_t seed = 0;
   std::string ucs_status, tension_status;
   std::optional<double> ucs_MPa, ts_MPa, E_GPa, nu;  // absent unless the run is a lab value
+  // What the realisation cost: both tests' wall times plus their specimens' genesis, as stored
+  // (a reused run counts the time it took when it was computed).
+  double wall_seconds = 0.0;
 };
 
 // The Table 3.4 base point of the thesis' sensitivity study: k* 2, E* 20 GPa, t 4 MPa, c 40 MPa,

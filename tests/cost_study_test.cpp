@@ -1,0 +1,82 @@
+// The error-against-run-time study on tiny specimens: each knob's reference is its slowest
+// setting, every deviation is the one its runs give, the base point is run once for all knobs.
+#include "rockcal/calibrate/cost_study.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "rockcal/calibrate/run_cache.hpp"
+#include "rockcal/calibrate/studies.hpp"
+#include "rockcal/db/run_store.hpp"
+
+namespace rockcal::calibrate {
+namespace {
+
+TEST(CostStudy, DeviationsAreFromEachKnobsSlowestSettingAndTheBasePointRunsOnce) {
+  const std::filesystem::path db =
+      std::filesystem::temp_directory_path() / ("rockcal_cost_" + std::to_string(getpid()) + ".db");
+  std::filesystem::remove(db);
+  Scene base = sensitivity_base();
+  base.specimen.width_over_d = 6;
+  CostOptions o;
+  o.velocity_factors = {1, 2};
+  o.w_over_d = {5, 6};
+  o.realisations = {1, 2};
+  o.density_scaling = {1, 4};
+  o.base_realisations = 2;
+  const std::vector<CostRow> rows = run_cost_study("cost", base, o, db.string(), 2, true);
+  ASSERT_EQ(rows.size(), 8u);
+  // Distinct scenes: base, 2x velocity, w/d 5, density 4: 4 x 2 seeds x 2 tests; the realisation
+  // knob reuses the base point's two seeds.
+  db::RunStore store(db.string());
+  EXPECT_EQ(store.run_count(), 16);
+
+  // The reference of each knob deviates by nothing; the knob's settings are its own runs.
+  const auto row = [&](const std::string& knob, double value) -> const CostRow& {
+    for (const CostRow& r : rows)
+      if (r.knob == knob && r.value == value) return r;
+    throw std::runtime_error("no row " + knob);
+  };
+  EXPECT_TRUE(row("loading_velocity", 1).reference);
+  EXPECT_TRUE(row("width_over_d", 6).reference);
+  EXPECT_TRUE(row("density_scaling", 1).reference);
+  EXPECT_TRUE(row("realisations", 2).reference);
+  for (const CostRow& r : rows)
+    if (r.reference) {
+      ASSERT_TRUE(r.max_abs_deviation_percent.has_value()) << r.knob;
+      EXPECT_EQ(*r.max_abs_deviation_percent, 0.0) << r.knob;
+    }
+  // The base point is the same runs under every knob.
+  for (int k = 0; k < 4; ++k) {
+    ASSERT_TRUE(row("loading_velocity", 1).mean[k].has_value());
+    EXPECT_EQ(*row("loading_velocity", 1).mean[k], *row("width_over_d", 6).mean[k]);
+    EXPECT_EQ(*row("loading_velocity", 1).mean[k], *row("realisations", 2).mean[k]);
+  }
+  // A deviation is the setting's mean against the reference's, recomputed from its own runs:
+  // the UCS of seed 1 alone against the mean of seeds 1 and 2.
+  std::vector<Scene> seeds(2, base);
+  seeds[0].specimen.seed = 1;
+  seeds[1].specimen.seed = 2;
+  const auto done = run_batch(seeds, "", 2, "check", true);
+  const double ucs1 = *stored_value(done[0].runs[0].record, "UCS_MPa");
+  const double ucs2 = *stored_value(done[1].runs[0].record, "UCS_MPa");
+  ASSERT_TRUE(row("realisations", 1).deviation_percent[0].has_value());
+  EXPECT_NEAR(*row("realisations", 1).deviation_percent[0],
+              100 * (ucs1 - (ucs1 + ucs2) / 2) / ((ucs1 + ucs2) / 2), 1e-9);
+  EXPECT_GT(std::abs(*row("realisations", 1).deviation_percent[0]), 1e-6);  // seeds differ
+  // Faster loading moves the UCS (a rate effect) and costs fewer steps, so less time; each
+  // setting's time is what its 2 x 2 runs took.
+  ASSERT_TRUE(row("loading_velocity", 2).deviation_percent[0].has_value());
+  EXPECT_GT(std::abs(*row("loading_velocity", 2).deviation_percent[0]), 0.1);
+  for (const CostRow& r : rows) {
+    EXPECT_GT(r.cpu_seconds, 0.0) << r.knob;
+    EXPECT_EQ(r.runs, 2 * r.realisations) << r.knob;
+  }
+  std::filesystem::remove(db);
+}
+
+}  // namespace
+}  // namespace rockcal::calibrate
