@@ -82,8 +82,7 @@ int execute(const CalibrateArgs& a) {
     rock.width_over_d = *a.width_over_d;
   }
   check(a.threads >= 0 && a.threads <= 1024, "--threads must be in [0, 1024] (0: one per core)");
-  req.relations =
-      a.coefficients.empty() ? regress::paper_relations() : read_relations(a.coefficients);
+  req.relations = a.coefficients.empty() ? default_relations() : read_relations(a.coefficients);
   req.base = a.scene.empty() ? Scene{} : read_scene(a.scene);
   {
     // The specimens the calibration will make must be valid before anything runs.
@@ -204,7 +203,8 @@ void add_calibrate_command(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   c->add_option("--coefficients", a->coefficients,
-                "relations TOML (default: the thesis coefficients)")
+                "relations TOML (default: rockcal's own, built in from "
+                "data/coefficients/rockcal_wd30.toml; the thesis': data/coefficients/paper.toml)")
       ->check(CLI::ExistingFile);
   c->add_option("--scene", a->scene, "scene TOML for loading/run options (default: built-in)")
       ->check(CLI::ExistingFile);

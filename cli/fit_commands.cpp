@@ -243,7 +243,7 @@ void run_invert(const InvertArgs& a) {
   if (!(phi >= 0 && phi < 90))
     throw InputError(fmt::format("--phi-b = {} is outside the allowed range [0, 90) deg", phi));
   const regress::Relations rel =
-      a.coefficients.empty() ? regress::paper_relations() : read_relations(a.coefficients);
+      a.coefficients.empty() ? default_relations() : read_relations(a.coefficients);
   const regress::InversionResult r = a.method == "sequential"
                                          ? regress::invert_sequential(rel, t, phi)
                                          : regress::invert_nlopt(rel, t, phi);
@@ -315,7 +315,8 @@ void add_fit_commands(CLI::App& app) {
     c->add_option("--targets", a->targets, "ucs=MPa,ts=MPa,E=GPa,nu=- (override the rock file)")
         ->delimiter(',');
     c->add_option("--coefficients", a->coefficients,
-                  "relations TOML (default: the paper coefficients)")
+                  "relations TOML (default: rockcal's own, built in from "
+                  "data/coefficients/rockcal_wd30.toml; the thesis': data/coefficients/paper.toml)")
         ->check(CLI::ExistingFile);
     c->add_option("--phi-b", a->phi_b,
                   "bond friction angle phi_b [deg] (default: rock file or 35)");

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "default_coefficients.h"
 #include "input_file.hpp"
 #include "rockcal/regress/fit.hpp"
 #include "scene_file.hpp"
@@ -55,10 +56,7 @@ regress::Relation relation(const toml::table& root, const std::string& path,
   return r;
 }
 
-}  // namespace
-
-regress::Relations read_relations(const std::string& path) {
-  const toml::table root = parse(path);
+regress::Relations relations_from(const toml::table& root, const std::string& path) {
   only_keys(root, path, "", {"source", "poisson", "modulus", "tensile", "ucs"});
   regress::Relations r;
   r.poisson = relation(root, path, "poisson");
@@ -67,6 +65,22 @@ regress::Relations read_relations(const std::string& path) {
   r.ucs = relation(root, path, "ucs");
   r.source = root["source"].value_or(path);
   return r;
+}
+
+}  // namespace
+
+regress::Relations read_relations(const std::string& path) {
+  return relations_from(parse(path), path);
+}
+
+regress::Relations default_relations() {
+  // Parsed once; a malformed built-in file is a build defect, caught by the tests.
+  static const regress::Relations relations = [] {
+    const toml::table root = toml::parse(std::string_view(kDefaultCoefficientsToml),
+                                         std::string_view(kDefaultCoefficientsName));
+    return relations_from(root, std::string("built-in ") + kDefaultCoefficientsName);
+  }();
+  return relations;
 }
 
 }  // namespace rockcal::cli

@@ -9,5 +9,8 @@
 namespace rockcal::cli {
 
 regress::Relations read_relations(const std::string& path);
+// rockcal's own relations, built in from the shipped file named by kDefaultCoefficientsName
+// (data/coefficients/): the default of calibrate and invert.
+regress::Relations default_relations();
 
 }  // namespace rockcal::cli
