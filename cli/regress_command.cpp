@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
+#include "regress_files.hpp"
 #include "rockcal/calibrate/run_cache.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "rockcal/regress/fit.hpp"
@@ -25,7 +26,7 @@ namespace rockcal::cli {
 namespace {
 
 struct RegressArgs {
-  std::string study, db, out = "out/regress/coefficients.toml";
+  std::string study, db, out = "out/regress/coefficients.toml", check;
 };
 
 struct Relation {
@@ -35,6 +36,41 @@ struct Relation {
   regress::FitData data;
   regress::FitResult fit;
 };
+
+// --check: how well a coefficients file predicts the study's runs (fresh data it was not fitted
+// to), against the AAREP the file reports for its own data.
+void check_relations(const RegressArgs& a, const Relation (&rel)[4], int lab_values) {
+  const regress::Relations given = read_relations(a.check);
+  std::cout << fmt::format("{} ({}) on study {} ({} lab-value runs):\n", a.check, given.source,
+                           a.study, lab_values);
+  int above = 0;
+  for (const Relation& r : rel) {
+    const regress::Relation& g = r.table == std::string("poisson")   ? given.poisson
+                                 : r.table == std::string("modulus") ? given.modulus
+                                 : r.table == std::string("tensile") ? given.tensile
+                                                                     : given.ucs;
+    if (r.data.y.empty()) {
+      std::cout << fmt::format("  {:<8} {:<6} no lab values in the study\n", r.table, r.y_name);
+      continue;
+    }
+    std::vector<double> predicted;
+    for (const auto& x : r.data.x)
+      predicted.push_back(regress::evaluate(g.model, g.coefficients, x));
+    const double fresh = regress::aarep(r.data.y, predicted);
+    const bool known = std::isfinite(g.reported_aarep);
+    const bool within = known && fresh <= g.reported_aarep * (1 + 1e-6);  // 8 digits
+    above += known && !within;
+    std::cout << fmt::format("  {:<8} {:<6} n {:3d}  AAREP {:6.2f} %   reported {}   {}\n", r.table,
+                             r.y_name, int(r.data.y.size()), 100 * fresh,
+                             known ? fmt::format("{:6.2f} %", 100 * g.reported_aarep) : "   n/a",
+                             !known   ? ""
+                             : within ? "within"
+                                      : "ABOVE the reported AAREP");
+  }
+  std::cout << (above == 0 ? "every relation predicts these runs within the AAREP it reports\n"
+                           : fmt::format("{} relation(s) predict these runs worse than reported\n",
+                                         above));
+}
 
 void execute(const RegressArgs& a) {
   const OpenStudy study = open_study(a.db, a.study);
@@ -68,6 +104,10 @@ void execute(const RegressArgs& a) {
       rel[2].data.x.push_back({k});
       rel[2].data.y.push_back(get("TS_MPa") / t);
     }
+  }
+  if (!a.check.empty()) {
+    check_relations(a, rel, lab_values);
+    return;
   }
   for (Relation& r : rel) {
     try {
@@ -103,7 +143,8 @@ void execute(const RegressArgs& a) {
     f << "\nmodel = \"" << r.model << "\"\ncoefficients = [";
     for (std::size_t k = 0; k < r.fit.coefficients.size(); ++k)
       f << (k ? ", " : "") << r.fit.coefficients[k];
-    f << "]\n";
+    f << "]\naarep_percent = " << 100 * r.fit.aarep << "\nr2 = " << r.fit.r2
+      << "\nobservations = " << r.fit.observations << "\n";
     std::cout << fmt::format("  {:<8} {:<6} R^2 {:.4f}  AAREP {:5.2f} %  n {:3d}  coefficients",
                              r.table, r.y_name, r.fit.r2, 100 * r.fit.aarep, r.fit.observations);
     for (std::size_t k = 0; k < r.fit.coefficients.size(); ++k)
@@ -146,6 +187,10 @@ void add_regress_command(CLI::App& app) {
   c->add_option("--db", a->db, "run store (default $ROCKCAL_DB or ./rockcal.db)");
   c->add_option("--out", a->out,
                 "coefficients file to write (default out/regress/coefficients.toml)");
+  c->add_option("--check", a->check,
+                "instead of fitting: how well this coefficients file predicts the study's runs, "
+                "against the AAREP it reports (e.g. a fresh design: sweep design --design-seed 2)")
+      ->check(CLI::ExistingFile);
   c->callback([a] { execute(*a); });
 }
 

@@ -32,7 +32,7 @@ regress::Relation relation(const toml::table& root, const std::string& path,
                            const std::string& name) {
   const toml::table* t = root[name].as_table();
   if (!t) throw InputError(path + ": missing table [" + name + "]");
-  only_keys(*t, path, name + ".", {"model", "coefficients"});
+  only_keys(*t, path, name + ".", {"model", "coefficients", "aarep_percent", "r2", "observations"});
   regress::Relation r;
   auto model = (*t)["model"].value<std::string>();
   if (!model) throw InputError(path + ": " + name + ".model must be a model name");
@@ -53,6 +53,19 @@ regress::Relation relation(const toml::table& root, const std::string& path,
       throw InputError(path + ": " + name + ".coefficients must be finite numbers");
     r.coefficients.push_back(*x);
   }
+  if (const auto* node = t->get("aarep_percent")) {
+    const auto x = node->value<double>();
+    if (!x || !(*x >= 0 && *x <= 1000))
+      throw InputError(path + ": " + name + ".aarep_percent must be a number in [0, 1000]");
+    r.reported_aarep = *x / 100;
+  }
+  // Fit quality as the fit reported it: for people, but still checked.
+  if (const auto* node = t->get("r2");
+      node && !(node->value<double>() && *node->value<double>() <= 1))
+    throw InputError(path + ": " + name + ".r2 must be a number <= 1");
+  if (const auto* node = t->get("observations");
+      node && !(node->is_integer() && *node->value<std::int64_t>() >= 1))
+    throw InputError(path + ": " + name + ".observations must be an integer >= 1");
   return r;
 }
 

@@ -2,13 +2,13 @@
 # Calibrates the five shipped thesis rocks with their rock files' defaults (w/d, 3 realisations,
 # 2 % tolerance, 30 runs / 10 min budget) and prints one summary line per rock. Every run goes to
 # the store, so a rerun reuses what is there (pass a fresh --db to measure run times).
-#   scripts/calibrate_thesis_rocks.sh [DB] [OUT]
+#   [ROCKCAL=path/to/rockcal] scripts/calibrate_thesis_rocks.sh [DB] [OUT]
 set -uo pipefail
 cd "$(dirname "$0")/.."
 db=${1:-rockcal.db}
 out=${2:-out/calibrate}
 for rock in avro_granite sandstone transjurane_sandstone coal hawkesbury_sandstone; do
-  ./build/rockcal calibrate --rock "data/rocks/$rock.toml" --db "$db" --out "$out/$rock" \
+  "${ROCKCAL:-./build/rockcal}" calibrate --rock "data/rocks/$rock.toml" --db "$db" --out "$out/$rock" \
     --no-progress > "$out.$rock.log" 2>&1
   echo "$rock: exit $? -- $(tail -1 "$out.$rock.log")"
 done

@@ -161,7 +161,8 @@ TEST(Mpi, ARefusalOnRankZeroStopsEveryRankWithExitThree) {
   EXPECT_NE(bad.said.find("--wd"), std::string::npos) << bad.said;
   const Outcome other = run(dir, mpirun(2) + " run --out o");
   EXPECT_EQ(other.code, 3) << other.said;
-  EXPECT_NE(other.said.find("only `rockcal sweep ...` and `rockcal study ...` run under mpirun"), std::string::npos)
+  EXPECT_NE(other.said.find("only `rockcal sweep ...` and `rockcal study ...` run under mpirun"),
+            std::string::npos)
       << other.said;
   EXPECT_FALSE(fs::exists(dir / "o" / "design_runs.csv"));
   if (!HasFailure()) fs::remove_all(dir);

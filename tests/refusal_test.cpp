@@ -204,6 +204,10 @@ const Refusal kCases[] = {
   {"regress_no_study", "regress --out {out}/c.toml", "--study"},
   {"regress_study_missing", "regress --study nosuch --db {db} --out {out}/c.toml", "no such study"},
   {"regress_store_missing", "regress --study s --db {dir}/none.db --out {out}/c.toml", "no such run store"},
+  {"coefficients_aarep_negative", "invert --targets ucs=50,ts=4,E=11,nu=0.2 --coefficients {in}", "ucs.aarep_percent", "[poisson]\nmodel = \"log_linear\"\ncoefficients = [0.158, 0.042]\n[modulus]\nmodel = \"log_linear\"\ncoefficients = [-0.2, 1.1]\n[tensile]\nmodel = \"log_linear\"\ncoefficients = [-0.09, 0.72]\n[ucs]\nmodel = \"thesis_ucs\"\ncoefficients = [-0.07, 0.35, 0.14, 1.67, 0.75]\naarep_percent = -1.0\n"},
+  {"coefficients_r2_text", "invert --targets ucs=50,ts=4,E=11,nu=0.2 --coefficients {in}", "ucs.r2", "[poisson]\nmodel = \"log_linear\"\ncoefficients = [0.158, 0.042]\n[modulus]\nmodel = \"log_linear\"\ncoefficients = [-0.2, 1.1]\n[tensile]\nmodel = \"log_linear\"\ncoefficients = [-0.09, 0.72]\n[ucs]\nmodel = \"thesis_ucs\"\ncoefficients = [-0.07, 0.35, 0.14, 1.67, 0.75]\nr2 = \"good\"\n"},
+  {"coefficients_observations_zero", "calibrate --rock {data}/rocks/granite.toml --coefficients {in} --out {out}", "ucs.observations", "[poisson]\nmodel = \"log_linear\"\ncoefficients = [0.158, 0.042]\n[modulus]\nmodel = \"log_linear\"\ncoefficients = [-0.2, 1.1]\n[tensile]\nmodel = \"log_linear\"\ncoefficients = [-0.09, 0.72]\n[ucs]\nmodel = \"thesis_ucs\"\ncoefficients = [-0.07, 0.35, 0.14, 1.67, 0.75]\nobservations = 0\n"},
+  {"regress_check_missing", "regress --study s --db {db} --check {dir}/none.toml", "none.toml"},
   // study cost
   {"cost_wd", "study cost --wd 1 --out {out}", "--wd"},
   {"cost_realisations_zero", "study cost --realisations 0 --out {out}", "--realisations"},

@@ -148,5 +148,25 @@ TEST(Plot, CoincidingCurvesAreSaidToCoincide) {
   EXPECT_NE(svg.find("stroke-dasharray"), std::string::npos);
 }
 
+TEST(DefaultRelations, AreTheShippedFileBuiltIn) {
+  // calibrate and invert default to rockcal's own relations, compiled in from the data file so
+  // the executable works outside the tree: they must be that file, number for number.
+  const regress::Relations built_in = default_relations();
+  const regress::Relations shipped =
+      read_relations(std::string(ROCKCAL_DATA_DIR) + "/coefficients/rockcal_wd30.toml");
+  const regress::Relation* a[] = {&built_in.poisson, &built_in.modulus, &built_in.tensile,
+                                  &built_in.ucs};
+  const regress::Relation* b[] = {&shipped.poisson, &shipped.modulus, &shipped.tensile,
+                                  &shipped.ucs};
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(a[k]->model, b[k]->model);
+    EXPECT_EQ(a[k]->coefficients, b[k]->coefficients);
+    ASSERT_TRUE(std::isfinite(a[k]->reported_aarep));  // the fit quality travels with them
+    EXPECT_EQ(a[k]->reported_aarep, b[k]->reported_aarep);
+  }
+  EXPECT_EQ(built_in.source, shipped.source);
+  EXPECT_NE(built_in.source.find("rockcal regress"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace rockcal::cli

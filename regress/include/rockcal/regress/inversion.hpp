@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,9 @@ namespace rockcal::regress {
 struct Relation {
   std::string model;
   std::vector<double> coefficients;
+  // The AAREP (fraction) of the fit that produced the coefficients, on its own data; NaN when the
+  // file does not say. A fresh data set is predicted as well as this if the relation holds.
+  double reported_aarep = std::numeric_limits<double>::quiet_NaN();
 };
 
 // nu = f(k*), E/E* = f(k*), TS/t = f(k*), UCS/c = f(k*, tan phi_b, E*/c, t/c); thesis units
