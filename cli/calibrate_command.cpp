@@ -177,6 +177,12 @@ int execute(const CalibrateArgs& a) {
           "phi_b = {:g} deg  mu = {:g}  N_r = {}\n",
           m.k_star, m.E_star_GPa, m.t_MPa, m.c_MPa, rock.phi_b_deg, rock.friction,
           rock.element_count);
+      if (!rep.per_realisation.empty())
+        std::cout << fmt::format(
+            "spread of the proposal over the {} realisations (each corrected alone): COV k* "
+            "{:.1f} %  E* {:.1f} %  t {:.1f} %  c {:.1f} %\n",
+            rep.per_realisation.size(), 100 * rep.micro_cov[0], 100 * rep.micro_cov[1],
+            100 * rep.micro_cov[2], 100 * rep.micro_cov[3]);
       std::cout << fmt::format("held-out means {} the verification's within their 95 % interval\n",
                                rep.held_out_agrees ? "agree with" : "do NOT agree with");
     }

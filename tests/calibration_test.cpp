@@ -61,6 +61,22 @@ TEST(Calibration, ConvergesOnATargetTheSolverMade) {
         << kPropertyNames[k];
   EXPECT_LE(rep.runs, rock.budget_runs);
   EXPECT_GE(rep.history.size(), 1u);
+  // The proposal's spread: one corrected proposal per realisation. The realisations differ, so
+  // they spread; the accepted proposal met the mean, so it lies between them (within a 10 % slack:
+  // the four parameters are inverted together).
+  ASSERT_EQ(rep.per_realisation.size(), std::size_t(rock.realisations));
+  const auto param = [](const regress::MicroParameters& m, int k) {
+    return k == 0 ? m.k_star : k == 1 ? m.E_star_GPa : k == 2 ? m.t_MPa : m.c_MPa;
+  };
+  for (int k = 0; k < 4; ++k) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& m : rep.per_realisation)
+      lo = std::min(lo, param(m, k)), hi = std::max(hi, param(m, k));
+    const double accepted = param(rep.verification.micro, k);
+    EXPECT_GT(rep.micro_cov[k], 0.0) << k;
+    EXPECT_GE(accepted, 0.9 * lo) << k;
+    EXPECT_LE(accepted, 1.1 * hi) << k;
+  }
   // Every run is in the store and in the calibration's study; the held-out seeds are fresh.
   db::RunStore store(db);
   const auto study = store.find_study(rep.study);

@@ -238,6 +238,25 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
     return rep;
   }
   rep.verification = rep.history[*best].verification;
+  {
+    const auto predicted = as_array(rep.history[*best].predicted);
+    std::array<std::vector<double>, 4> samples;
+    for (std::size_t i = 0; i < rep.verification.seeds.size(); ++i) {
+      std::array<double, 4> corrected{};
+      for (int k = 0; k < 4; ++k)
+        corrected[k] = target[k] * predicted[k] / rep.verification.properties[k].values.at(i);
+      const regress::MicroParameters m =
+          regress::invert_nlopt(req.relations, from_array(corrected), rock.phi_b_deg).micro;
+      rep.per_realisation.push_back(m);
+      const double v[4] = {m.k_star, m.E_star_GPa, m.t_MPa, m.c_MPa};
+      for (int k = 0; k < 4; ++k) samples[k].push_back(v[k]);
+    }
+    for (int k = 0; k < 4; ++k) {
+      const PropertyStats st = property_stats(1.0, samples[k]);
+      rep.micro_mean[k] = st.mean;
+      rep.micro_cov[k] = st.cov;
+    }
+  }
   // 4: the accepted micro-parameters on realisations they never saw.
   rep.held_out = verify(req, rep.verification.micro, fresh, study, "held-out check");
   rep.runs += runs_per_verification;
@@ -344,6 +363,15 @@ std::string report_json(const CalibrationRequest& req, const CalibrationReport& 
     j["verification"] = verification_json(rep.verification);
     j["held_out"] = verification_json(rep.held_out);
     j["held_out"]["agrees_within_95"] = rep.held_out_agrees;
+    nlohmann::json spread{{"per_realisation", nlohmann::json::array()}};
+    for (const regress::MicroParameters& m : rep.per_realisation)
+      spread["per_realisation"].push_back(micro_json(m, rock));
+    const char* names[] = {"k_star", "E_star_GPa", "t_MPa", "c_MPa"};
+    for (int k = 0; k < 4; ++k) {
+      spread["mean"][names[k]] = number_or_null(rep.micro_mean[k]);
+      spread["cov"][names[k]] = number_or_null(rep.micro_cov[k]);
+    }
+    j["proposal_spread"] = spread;
   }
   nlohmann::json history = nlohmann::json::array();
   for (const IterationRecord& it : rep.history) {

@@ -91,6 +91,11 @@ struct CalibrationReport {
   Verification verification;     // the accepted iteration, on the calibration seeds
   Verification held_out;         // the same micro-parameters on fresh seeds
   bool held_out_agrees = false;  // each verification mean inside the held-out 95 % interval
+  // The spread of the proposal: for each verification realisation alone, the micro-parameters the
+  // residual correction would give (its own measured/predicted ratios), so the mean and COV say
+  // how far specimen-to-specimen scatter moves each parameter.
+  std::vector<regress::MicroParameters> per_realisation;
+  std::array<double, 4> micro_mean{}, micro_cov{};  // k*, E*, t, c
   int runs = 0;
   double wall_seconds = 0.0;
   std::string study;  // the study the runs were added to
