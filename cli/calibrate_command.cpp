@@ -210,7 +210,7 @@ void add_calibrate_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   c->add_option("--coefficients", a->coefficients,
                 "relations TOML (default: rockcal's own, built in from "
-                "data/coefficients/rockcal_wd30.toml; the thesis': data/coefficients/paper.toml)")
+                "data/coefficients/rockcal_wd45.toml; the thesis': data/coefficients/paper.toml)")
       ->check(CLI::ExistingFile);
   c->add_option("--scene", a->scene, "scene TOML for loading/run options (default: built-in)")
       ->check(CLI::ExistingFile);

@@ -316,7 +316,7 @@ void add_fit_commands(CLI::App& app) {
         ->delimiter(',');
     c->add_option("--coefficients", a->coefficients,
                   "relations TOML (default: rockcal's own, built in from "
-                  "data/coefficients/rockcal_wd30.toml; the thesis': data/coefficients/paper.toml)")
+                  "data/coefficients/rockcal_wd45.toml; the thesis': data/coefficients/paper.toml)")
         ->check(CLI::ExistingFile);
     c->add_option("--phi-b", a->phi_b,
                   "bond friction angle phi_b [deg] (default: rock file or 35)");

@@ -153,7 +153,7 @@ TEST(DefaultRelations, AreTheShippedFileBuiltIn) {
   // the executable works outside the tree: they must be that file, number for number.
   const regress::Relations built_in = default_relations();
   const regress::Relations shipped =
-      read_relations(std::string(ROCKCAL_DATA_DIR) + "/coefficients/rockcal_wd30.toml");
+      read_relations(std::string(ROCKCAL_DATA_DIR) + "/coefficients/rockcal_wd45.toml");
   const regress::Relation* a[] = {&built_in.poisson, &built_in.modulus, &built_in.tensile,
                                   &built_in.ucs};
   const regress::Relation* b[] = {&shipped.poisson, &shipped.modulus, &shipped.tensile,

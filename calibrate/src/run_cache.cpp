@@ -106,9 +106,7 @@ SceneRuns run_scene_tests(const Scene& scene, const std::vector<solver::LabTestK
     const Scene keyed = keyed_scene(scene, kind);
     const solver::LoadingOptions& loading = keyed.loading;
     const std::string inputs = scene_to_toml(keyed);
-    LabRun run{kind,  db::run_key(canonical_inputs(keyed), scene.specimen.seed, ROCKCAL_VERSION),
-               {},    false,
-               false, {}};
+    LabRun run{kind, lab_run_key(scene, kind), {}, false, false, {}};
     auto compute = [&] {
       run.fresh = solver::run_lab_test(specimen(), scene.flat_joint, loading, scene.run);
       return to_record(*run.fresh, *out.specimen, scene, inputs);
