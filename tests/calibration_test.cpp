@@ -92,6 +92,36 @@ TEST(Calibration, ConvergesOnATargetTheSolverMade) {
   std::filesystem::remove(db);
 }
 
+TEST(Calibration, SecantStepLandsWhereTheRatioStepOscillates) {
+  // A DEM twice as sensitive as the relations: measured = T + 2 (predicted - 0.99 T). The ratio
+  // step from (T, 1.02 T) goes to 0.980 T, measures -1.9 %, and the next ratio step overshoots to
+  // +1.9 %; the secant through both lands on 0.99 T, where the measured value is the target.
+  const std::array<double, 4> target{100, 10, 50, 0.2};
+  const auto dem = [&](double u, int k) { return target[k] + 2 * (u - 0.99 * target[k]); };
+  CorrectionPoint first{target, {}};
+  for (int k = 0; k < 4; ++k) first.measured[k] = dem(first.predicted[k], k);
+  const auto step1 = corrected_targets(target, first, std::nullopt, 0.02);
+  CorrectionPoint second{step1, {}};
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(step1[k], target[k] / 1.02, 1e-12);  // the ratio step
+    second.measured[k] = dem(step1[k], k);
+    EXPECT_NEAR(second.measured[k] / target[k] - 1, -0.0192, 1e-3);
+  }
+  const auto ratio_only = corrected_targets(target, second, std::nullopt, 0.02);
+  const auto secant = corrected_targets(target, second, first, 0.02);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_GT(std::fabs(dem(ratio_only[k], k) / target[k] - 1), 0.018);  // oscillates
+    EXPECT_NEAR(secant[k], 0.99 * target[k], 1e-9 * target[k]);
+    EXPECT_NEAR(dem(secant[k], k), target[k], 1e-9 * target[k]);
+  }
+  // A move the seeds cannot resolve (below a quarter of the tolerance) keeps the ratio step.
+  CorrectionPoint flat = second;
+  for (int k = 0; k < 4; ++k) flat.measured[k] = first.measured[k] * (1 - 0.001);
+  const auto kept = corrected_targets(target, flat, first, 0.02);
+  for (int k = 0; k < 4; ++k)
+    EXPECT_NEAR(kept[k], target[k] * flat.predicted[k] / flat.measured[k], 1e-12 * target[k]);
+}
+
 TEST(Calibration, UnreachableTargetStopsBeforeAnyRun) {
   Rock rock = tiny_rock();
   rock.target = {200.0, 1.0, 30.0, 0.45};  // UCS/TS 200 and nu 0.45: beyond the relations

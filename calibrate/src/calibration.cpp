@@ -107,6 +107,34 @@ Scene rock_scene(const Scene& base, const Rock& rock, const regress::MicroParame
   return s;
 }
 
+std::array<double, 4> corrected_targets(const std::array<double, 4>& target,
+                                        const CorrectionPoint& now,
+                                        const std::optional<CorrectionPoint>& before,
+                                        double tolerance) {
+  std::array<double, 4> next{};
+  for (int k = 0; k < 4; ++k) {
+    const double u = now.predicted[k], m = now.measured[k];
+    next[k] = target[k] * u / m;  // the ratio step
+    if (!before) continue;
+    const double du = u - before->predicted[k], dm = m - before->measured[k];
+    // A secant needs a move it can see: the proposal changed and the measured mean moved by more
+    // than a quarter of the tolerance (common seeds keep the packing noise below that).
+    if (!(std::fabs(du) > 1e-3 * std::fabs(u) && std::fabs(dm) > 0.25 * tolerance * target[k] &&
+          dm / du > 0))
+      continue;
+    const double ratio_move = next[k] - u;
+    double move = (target[k] - m) * du / dm;
+    if (ratio_move != 0 && move / ratio_move > 0)
+      move = std::copysign(
+          std::clamp(std::fabs(move), 0.2 * std::fabs(ratio_move), 2.0 * std::fabs(ratio_move)),
+          ratio_move);
+    else
+      move = ratio_move;
+    next[k] = u + move;
+  }
+  return next;
+}
+
 PropertyStats property_stats(double target, const std::vector<double>& values) {
   PropertyStats p;
   p.target = target;
@@ -221,11 +249,17 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
     if (!best || v.largest_error < rep.history[*best].verification.largest_error)
       best = rep.history.size() - 1;
     if (v.largest_error <= rock.tolerance) break;
-    // 3: the relations corrected by the residuals measured at this proposal: each property's
-    // measured/predicted ratio, assumed locally constant, divides its target.
-    const auto predicted = as_array(rec.predicted);
-    std::array<double, 4> corrected{};
-    for (int k = 0; k < 4; ++k) corrected[k] = target[k] * predicted[k] / v.properties[k].mean;
+    // 3: the relations corrected by the residuals measured at this proposal (ratio, then secant).
+    const auto point = [](const IterationRecord& r) {
+      CorrectionPoint p{as_array(r.predicted), {}};
+      for (int k = 0; k < 4; ++k) p.measured[k] = r.verification.properties[k].mean;
+      return p;
+    };
+    std::optional<CorrectionPoint> before;
+    if (rep.history.size() >= 2 && rep.history[rep.history.size() - 2].verification.complete)
+      before = point(rep.history[rep.history.size() - 2]);
+    const std::array<double, 4> corrected =
+        corrected_targets(target, point(rec), before, rock.tolerance);
     const regress::InversionResult next =
         regress::invert_nlopt(req.relations, from_array(corrected), rock.phi_b_deg);
     micro = next.micro;

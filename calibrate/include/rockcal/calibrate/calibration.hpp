@@ -15,6 +15,7 @@
 
 #include <array>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -104,6 +105,21 @@ struct CalibrationReport {
 // The scene the rock's structure and fixed parameters define, with micro-parameters and a seed.
 Scene rock_scene(const Scene& base, const Rock& rock, const regress::MicroParameters& micro,
                  std::uint64_t seed);
+
+// One correction step (step 3): the targets to invert next, per property, from what the relations
+// predicted for the current proposal and what the DEM measured. The first step divides each
+// target by the measured/predicted ratio (the relations corrected by the residual, assumed
+// constant). From the second on, when the last two iterations moved a property measurably, the
+// secant through them (the DEM's own slope of measured against predicted) replaces the ratio,
+// its move kept within 0.2-2 times the ratio's: a ratio step overshoots where the DEM is more
+// sensitive than the relations (UCS at high cohesion: twice), and oscillates around the target.
+struct CorrectionPoint {
+  std::array<double, 4> predicted, measured;
+};
+std::array<double, 4> corrected_targets(const std::array<double, 4>& target,
+                                        const CorrectionPoint& now,
+                                        const std::optional<CorrectionPoint>& before,
+                                        double tolerance);
 
 // Mean, COV, relative error and 95 % interval of the mean.
 PropertyStats property_stats(double target, const std::vector<double>& values);
