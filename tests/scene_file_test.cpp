@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <numbers>
 
 namespace rockcal::cli {
 namespace {
@@ -41,6 +42,21 @@ TEST(SceneFile, RoundTripsThroughToml) {
   const Scene a = read_scene(std::string(ROCKCAL_DATA_DIR) + "/scenes/hawkesbury.toml");
   const Scene b = read_scene(write_temp(scene_to_toml(a)));
   EXPECT_EQ(scene_to_toml(a), scene_to_toml(b));
+}
+
+TEST(SceneFile, StoredInputsReproduceTheRunBitForBit) {
+  // A calibration's micro-parameters have every digit; the inputs text stored with each run must
+  // read back to the same bits, or a rerun of it follows another failure path.
+  Scene a;
+  a.flat_joint.E_star = 75.786394800501123 * 1e9;
+  a.flat_joint.stiffness_ratio = 2.8192102663620512;
+  a.flat_joint.tensile_strength = 20.901504657593187 * 1e6;
+  a.flat_joint.cohesion = 119.21493827930211 * 1e6;
+  a.flat_joint.friction_angle = 30.0 * std::numbers::pi / 180.0;
+  a.loading.platen_velocity = 0.02 * 1.2345678901234567;
+  a.specimen.width_over_d = 45.000000000000007;
+  const Scene b = read_scene(write_temp(scene_to_toml(a)));
+  EXPECT_EQ(canonical_inputs(a), canonical_inputs(b));
 }
 
 TEST(SceneFile, CanonicalInputsKeepFullPrecision) {

@@ -1,6 +1,7 @@
 // Shared by the worker pool (run_cache.cpp) and the MPI batch (distributed_batch.cpp).
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -35,6 +36,30 @@ class BatchProgress {
   bool quiet_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
+
+// The lab tests of a batch in the order they are handed out. The UCS tests are the long ones, so
+// they go first and the tension tests fill the gaps. With `workers` in a pool, the UCS tests of an
+// incomplete last round (3 specimens on 2 workers: the third) are `alone`: they go last and run on
+// every core once the other jobs have finished. Started beside a running job they would
+// oversubscribe the cores, and a run whose threads meet at a barrier every step slows ~10-fold
+// when one of them is descheduled (measured: a 2-thread UCS test beside a 1-thread one ran at
+// 500 instead of 9000 steps/s).
+inline constexpr solver::LabTestKind kBatchKinds[] = {solver::LabTestKind::kUniaxialCompression,
+                                                      solver::LabTestKind::kDirectTension};
+struct BatchJob {
+  std::size_t scene;
+  int kind;            // index into kBatchKinds
+  bool alone = false;  // waits for the other jobs, then takes every core
+};
+inline std::vector<BatchJob> batch_jobs(std::size_t scenes, int workers = 1) {
+  const std::size_t w = std::size_t(std::max(1, workers));
+  const std::size_t alone_from = w > 1 ? scenes - scenes % w : scenes;
+  std::vector<BatchJob> jobs;
+  for (std::size_t j = 0; j < alone_from; ++j) jobs.push_back({j, 0, false});
+  for (std::size_t j = 0; j < scenes; ++j) jobs.push_back({j, 1, false});
+  for (std::size_t j = alone_from; j < scenes; ++j) jobs.push_back({j, 0, true});
+  return jobs;
+}
 
 // Runs of a batch under MPI (rank 0 stores, the others compute): see run_batch. Workers return an
 // empty vector.

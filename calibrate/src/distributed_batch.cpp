@@ -23,21 +23,6 @@ namespace rockcal::calibrate::detail {
 namespace {
 #ifdef ROCKCAL_HAVE_MPI
 
-const solver::LabTestKind kKinds[] = {solver::LabTestKind::kUniaxialCompression,
-                                      solver::LabTestKind::kDirectTension};
-
-// Jobs as the worker pool orders them: every UCS test, then every tension test.
-struct Job {
-  std::size_t scene;
-  int kind;
-};
-std::vector<Job> batch_jobs(std::size_t scenes) {
-  std::vector<Job> jobs;
-  for (int k = 0; k < 2; ++k)
-    for (std::size_t j = 0; j < scenes; ++j) jobs.push_back({j, k});
-  return jobs;
-}
-
 // A run record as bytes, exact (doubles bit for bit, NaN included); ranks share one architecture.
 class Writer {
  public:
@@ -176,7 +161,7 @@ std::string job_message(std::uint64_t job, const std::string& key) {
 void work(const std::vector<Scene>& scenes) {
   Cluster& cluster = Cluster::get();
   cluster.wait_start();
-  const std::vector<Job> jobs = batch_jobs(scenes.size());
+  const std::vector<BatchJob> jobs = batch_jobs(scenes.size());
   char host[256] = "unknown";
   gethostname(host, sizeof host - 1);
   for (;;) {
@@ -192,7 +177,7 @@ void work(const std::vector<Scene>& scenes) {
                                  std::to_string(jobs.size()) + " runs, rank 0 sent run " +
                                  std::to_string(n));
       Scene scene = scenes[jobs[n].scene];
-      const solver::LabTestKind kind = kKinds[jobs[n].kind];
+      const solver::LabTestKind kind = kBatchKinds[jobs[n].kind];
       if (lab_run_key(scene, kind) != key)
         throw std::runtime_error(
             "rank " + std::to_string(cluster.rank()) +
@@ -224,7 +209,7 @@ std::vector<SceneRuns> coordinate(const std::vector<Scene>& scenes, const std::s
     throw;
   }
   cluster.broadcast_start(0);
-  const std::vector<Job> jobs = batch_jobs(scenes.size());
+  const std::vector<BatchJob> jobs = batch_jobs(scenes.size());
   std::vector<std::array<std::optional<LabRun>, 2>> parts(scenes.size());
   std::vector<std::uint64_t> pending;
   std::vector<std::string> keys(jobs.size());
@@ -232,7 +217,7 @@ std::vector<SceneRuns> coordinate(const std::vector<Scene>& scenes, const std::s
                          jobs.size(), quiet);
   for (std::size_t n = 0; n < jobs.size(); ++n) {
     const Scene& scene = scenes[jobs[n].scene];
-    keys[n] = lab_run_key(scene, kKinds[jobs[n].kind]);
+    keys[n] = lab_run_key(scene, kBatchKinds[jobs[n].kind]);
     std::optional<db::RunRecord> stored = store ? store->find(keys[n]) : std::nullopt;
     if (!stored) {
       pending.push_back(n);
@@ -240,7 +225,7 @@ std::vector<SceneRuns> coordinate(const std::vector<Scene>& scenes, const std::s
     }
     if (study_id) store->add_to_study(*study_id, keys[n]);
     parts[jobs[n].scene][jobs[n].kind] =
-        LabRun{kKinds[jobs[n].kind], keys[n], std::move(*stored), true, false, {}};
+        LabRun{kBatchKinds[jobs[n].kind], keys[n], std::move(*stored), true, false, {}};
     progress.finished_one();
   }
   std::size_t next = 0;
@@ -265,7 +250,7 @@ std::vector<SceneRuns> coordinate(const std::vector<Scene>& scenes, const std::s
     db::RunRecord record = decode(message, &n);
     if (n >= jobs.size() || record.key != keys[n])
       throw std::runtime_error("rank " + std::to_string(source) + " returned a run not asked for");
-    LabRun run{kKinds[jobs[n].kind], keys[n], {}, false, false, {}};
+    LabRun run{kBatchKinds[jobs[n].kind], keys[n], {}, false, false, {}};
     if (store && record.status != "genesis_failed") {
       if (!store->insert(record)) {
         run.raced = true;  // another process stored the same run meanwhile: keep the stored one

@@ -2,9 +2,12 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <thread>
 
 #include "batch_internal.hpp"
 #include "rockcal/calibrate/cluster.hpp"
@@ -133,27 +136,23 @@ std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::st
                                  const std::string& study) {
   if (Cluster::get().distributed())
     return detail::run_batch_distributed(scenes, store_path, label, quiet, study);
-  // One job per lab test, UCS tests first: they are the long ones, so the tension tests fill the
-  // gaps (3 specimens on 2 cores finish in ~2 UCS times instead of 2 UCS + 2 tension times). Each
-  // job makes its own specimen (genesis is ~5 % of a UCS test).
-  const solver::LabTestKind kinds[] = {solver::LabTestKind::kUniaxialCompression,
-                                       solver::LabTestKind::kDirectTension};
-  std::vector<std::pair<std::size_t, int>> jobs;
-  for (int k = 0; k < 2; ++k)
-    for (std::size_t j = 0; j < scenes.size(); ++j) jobs.emplace_back(j, k);
+  // One job per lab test (detail::batch_jobs); each makes its own specimen (genesis is ~5 % of a
+  // UCS test).
+  const int threads = std::max(1, std::min<int>(workers, int(2 * scenes.size())));
+  const std::vector<detail::BatchJob> jobs = detail::batch_jobs(scenes.size(), threads);
   std::vector<std::array<std::optional<SceneRuns>, 2>> parts(scenes.size());
   if (!store_path.empty()) {
     db::RunStore check(store_path);  // refuse a bad store before any work
     if (!study.empty()) check.create_study(study, "{}");
   }
   detail::BatchProgress progress(label, jobs.size(), quiet);
-  const int threads = std::max(1, std::min<int>(workers, int(jobs.size())));
-  // The UCS tests of the last round (3 specimens on 2 workers: the third) would run alone on one
-  // core while the other finishes the short tension tests and then idles: give them every core
-  // (results do not depend on the thread count, so the store key does not either).
-  const std::size_t ucs_jobs = scenes.size();
-  const std::size_t tail_from = ucs_jobs - ucs_jobs % std::size_t(threads);
-  if (tail_from < ucs_jobs) omp_set_max_active_levels(2);
+  // The `alone` jobs share the cores among themselves (results do not depend on the thread
+  // count, so the store key does not either).
+  const int alone_jobs = int(
+      std::count_if(jobs.begin(), jobs.end(), [](const detail::BatchJob& b) { return b.alone; }));
+  const int alone_threads = alone_jobs > 0 ? std::max(1, threads / alone_jobs) : 1;
+  if (alone_threads > 1) omp_set_max_active_levels(2);
+  std::atomic<int> shared_jobs_running{0};
 #pragma omp parallel num_threads(threads)
   {
     std::optional<db::RunStore> store;  // one connection per worker
@@ -162,14 +161,24 @@ std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::st
         store && !study.empty() ? store->find_study(study) : std::nullopt;
 #pragma omp for schedule(dynamic, 1)
     for (std::size_t n = 0; n < jobs.size(); ++n) {
-      const auto [j, k] = jobs[n];
-      Scene scene = scenes[j];
-      scene.run.threads = n >= tail_from && n < ucs_jobs ? threads : 1;  // else parallel runs
+      const detail::BatchJob job = jobs[n];
+      Scene scene = scenes[job.scene];
+      if (job.alone) {
+        // Every other job has been handed out (the alone ones come last): wait for them.
+        while (shared_jobs_running.load() > 0)
+          std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        scene.run.threads = alone_threads;
+      } else {
+        ++shared_jobs_running;
+        scene.run.threads = 1;  // parallel runs
+      }
       scene.run.progress = false;
-      SceneRuns part = run_scene_tests(scene, {kinds[k]}, store ? &*store : nullptr);
+      SceneRuns part =
+          run_scene_tests(scene, {detail::kBatchKinds[job.kind]}, store ? &*store : nullptr);
+      if (!job.alone) --shared_jobs_running;
       if (study_id && part.runs.front().record.status != "genesis_failed")
         store->add_to_study(*study_id, part.runs.front().key);
-      parts[j][k] = std::move(part);
+      parts[job.scene][job.kind] = std::move(part);
 #pragma omp critical(batch_progress)
       progress.finished_one();
     }

@@ -1,46 +1,65 @@
 #include "rockcal/calibrate/scene.hpp"
 
+#include <charconv>
 #include <numbers>
+#include <ostream>
 #include <sstream>
 
 namespace rockcal::calibrate {
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
+
+// A double as the shortest text that reads back to the same bits: a stored run's inputs file
+// reproduces the run exactly (one ulp in a micro-parameter changes the failure path and the UCS
+// by ~0.5 %, measured on Avro granite at w/d 45).
+struct Exact {
+  double value;
+};
+std::ostream& operator<<(std::ostream& o, Exact x) {
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, x.value).ptr;
+  return o.write(buf, end - buf);
+}
 }  // namespace
 
 std::string scene_to_toml(const Scene& s) {
   std::ostringstream o;
-  o.precision(15);
   const auto& sp = s.specimen;
   const auto& fj = s.flat_joint;
   const auto& ld = s.loading;
   const auto& rc = s.run;
-  o << "[specimen]\nwidth_mm = " << sp.width * 1e3 << "\nheight_mm = " << sp.height * 1e3
-    << "\nwidth_over_d = " << sp.width_over_d << "\nradius_ratio = " << sp.radius_ratio
-    << "\nporosity = " << sp.porosity << "\ndensity_kg_m3 = " << sp.density
-    << "\nmaterial_pressure_MPa = " << sp.material_pressure / 1e6
-    << "\npacking_modulus_GPa = " << sp.packing_modulus / 1e9
-    << "\ninstallation_gap_ratio = " << sp.installation_gap_ratio
-    << "\ninstallation_gap_mm = " << sp.installation_gap * 1e3 << "\nseed = " << sp.seed << "\n\n";
-  o << "[flat_joint]\nE_star_GPa = " << fj.E_star / 1e9
-    << "\nstiffness_ratio = " << fj.stiffness_ratio
-    << "\ntensile_strength_MPa = " << fj.tensile_strength / 1e6
-    << "\ncohesion_MPa = " << fj.cohesion / 1e6
-    << "\nfriction_angle_deg = " << fj.friction_angle / kDeg << "\nfriction = " << fj.friction
-    << "\nelement_count = " << fj.element_count << "\nradius_multiplier = " << fj.radius_multiplier
-    << "\nwall_E_star_GPa = " << fj.wall_E_star / 1e9 << "\n\n";
-  o << "[test]\nkind = \"" << (ld.kind == solver::LabTestKind::kDirectTension ? "tension" : "ucs")
-    << "\"\nplaten_velocity_m_s = " << ld.platen_velocity
-    << "\ngrip_velocity_m_s = " << ld.grip_velocity << "\nstrain_rate_per_s = " << ld.strain_rate
-    << "\nstop_fraction = " << ld.stop_fraction << "\nmax_strain = " << ld.max_strain
-    << "\ngrip_fraction = " << ld.grip_fraction << "\nsample_strain = " << ld.sample_strain
-    << "\nelastic_low = " << ld.elastic_low << "\nelastic_high = " << ld.elastic_high
-    << "\ncrack_initiation_fraction = " << ld.crack_initiation_fraction
-    << "\nelastic_min_points = " << ld.elastic_min_points << "\nisrm_low = " << ld.isrm_low
-    << "\nisrm_high = " << ld.isrm_high << "\nquasi_static_ratio = " << ld.quasi_static_ratio
+  o << "[specimen]\nwidth_mm = " << Exact{sp.width * 1e3}
+    << "\nheight_mm = " << Exact{sp.height * 1e3} << "\nwidth_over_d = " << Exact{sp.width_over_d}
+    << "\nradius_ratio = " << Exact{sp.radius_ratio} << "\nporosity = " << Exact{sp.porosity}
+    << "\ndensity_kg_m3 = " << Exact{sp.density}
+    << "\nmaterial_pressure_MPa = " << Exact{sp.material_pressure / 1e6}
+    << "\npacking_modulus_GPa = " << Exact{sp.packing_modulus / 1e9}
+    << "\ninstallation_gap_ratio = " << Exact{sp.installation_gap_ratio}
+    << "\ninstallation_gap_mm = " << Exact{sp.installation_gap * 1e3} << "\nseed = " << sp.seed
     << "\n\n";
-  o << "[run]\nlocal_damping = " << rc.local_damping << "\ntimestep_safety = " << rc.timestep_safety
-    << "\ndensity_scaling = " << rc.density_scaling << "\nthreads = " << rc.threads
+  o << "[flat_joint]\nE_star_GPa = " << Exact{fj.E_star / 1e9}
+    << "\nstiffness_ratio = " << Exact{fj.stiffness_ratio}
+    << "\ntensile_strength_MPa = " << Exact{fj.tensile_strength / 1e6}
+    << "\ncohesion_MPa = " << Exact{fj.cohesion / 1e6}
+    << "\nfriction_angle_deg = " << Exact{fj.friction_angle / kDeg}
+    << "\nfriction = " << Exact{fj.friction} << "\nelement_count = " << fj.element_count
+    << "\nradius_multiplier = " << Exact{fj.radius_multiplier}
+    << "\nwall_E_star_GPa = " << Exact{fj.wall_E_star / 1e9} << "\n\n";
+  o << "[test]\nkind = \"" << (ld.kind == solver::LabTestKind::kDirectTension ? "tension" : "ucs")
+    << "\"\nplaten_velocity_m_s = " << Exact{ld.platen_velocity}
+    << "\ngrip_velocity_m_s = " << Exact{ld.grip_velocity}
+    << "\nstrain_rate_per_s = " << Exact{ld.strain_rate}
+    << "\nstop_fraction = " << Exact{ld.stop_fraction} << "\nmax_strain = " << Exact{ld.max_strain}
+    << "\ngrip_fraction = " << Exact{ld.grip_fraction}
+    << "\nsample_strain = " << Exact{ld.sample_strain}
+    << "\nelastic_low = " << Exact{ld.elastic_low} << "\nelastic_high = " << Exact{ld.elastic_high}
+    << "\ncrack_initiation_fraction = " << Exact{ld.crack_initiation_fraction}
+    << "\nelastic_min_points = " << ld.elastic_min_points << "\nisrm_low = " << Exact{ld.isrm_low}
+    << "\nisrm_high = " << Exact{ld.isrm_high}
+    << "\nquasi_static_ratio = " << Exact{ld.quasi_static_ratio} << "\n\n";
+  o << "[run]\nlocal_damping = " << Exact{rc.local_damping}
+    << "\ntimestep_safety = " << Exact{rc.timestep_safety}
+    << "\ndensity_scaling = " << Exact{rc.density_scaling} << "\nthreads = " << rc.threads
     << "\nrecord_cracks = " << (rc.record_cracks ? "true" : "false") << "\n";
   return o.str();
 }

@@ -17,7 +17,7 @@ struct CostOptions {
   std::vector<double> velocity_factors = {0.5, 1, 2, 4};  // x the scene's platen/grip velocity
   std::vector<double> w_over_d = {10, 15, 20, 30, 45, 60};
   std::vector<int> realisations = {1, 2, 3, 5, 8};  // the mean of seeds 1..R
-  std::vector<double> density_scaling = {1, 10, 100};
+  std::vector<double> density_scaling = {1, 1.3, 2};
   int base_realisations = 3;  // seeds per setting for the other knobs
 };
 
