@@ -122,6 +122,28 @@ TEST(Calibration, SecantStepLandsWhereTheRatioStepOscillates) {
     EXPECT_NEAR(kept[k], target[k] * flat.predicted[k] / flat.measured[k], 1e-12 * target[k]);
 }
 
+TEST(Calibration, SettledPropertiesKeepTheirAimAndOnlyTheMissIsCorrected) {
+  // UCS misses by +2.6 %; nu (-0.8 %), E and TS are within half the 2 % tolerance: they keep the
+  // targets the proposal was inverted for, so the inversion moves c alone.
+  const std::array<double, 4> aimed{40.0, 2.8, 12.5, 0.30}, corrected{39.0, 2.79, 12.49, 0.302};
+  const std::array<double, 4> error{0.026, 0.001, 0.002, -0.008};
+  const auto next = hold_settled(corrected, aimed, error, 0.02);
+  EXPECT_DOUBLE_EQ(next[0], 39.0);
+  for (int k = 1; k < 4; ++k) EXPECT_DOUBLE_EQ(next[k], aimed[k]);
+  // Between half the tolerance and the tolerance a property is still corrected.
+  EXPECT_DOUBLE_EQ(hold_settled(corrected, aimed, {0.026, 0.001, 0.002, -0.015}, 0.02)[3], 0.302);
+  // With the relations, holding nu, E and TS keeps k*, E* and t where they were.
+  const regress::Relations rel = regress::paper_relations();
+  const regress::MacroProperties held{next[0], next[1], next[2], next[3]};
+  const regress::MacroProperties before{aimed[0], aimed[1], aimed[2], aimed[3]};
+  const auto a = regress::invert_nlopt(rel, before, 35.0).micro;
+  const auto b = regress::invert_nlopt(rel, held, 35.0).micro;
+  EXPECT_NEAR(b.k_star / a.k_star, 1.0, 1e-6);
+  EXPECT_NEAR(b.E_star_GPa / a.E_star_GPa, 1.0, 1e-6);
+  EXPECT_NEAR(b.t_MPa / a.t_MPa, 1.0, 1e-6);
+  EXPECT_LT(b.c_MPa / a.c_MPa, 0.99);  // the UCS correction moved c
+}
+
 TEST(Calibration, UnreachableTargetStopsBeforeAnyRun) {
   Rock rock = tiny_rock();
   rock.target = {200.0, 1.0, 30.0, 0.45};  // UCS/TS 200 and nu 0.45: beyond the relations

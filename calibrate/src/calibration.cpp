@@ -135,6 +135,15 @@ std::array<double, 4> corrected_targets(const std::array<double, 4>& target,
   return next;
 }
 
+std::array<double, 4> hold_settled(const std::array<double, 4>& corrected,
+                                   const std::array<double, 4>& aimed,
+                                   const std::array<double, 4>& relative_error, double tolerance) {
+  std::array<double, 4> next = corrected;
+  for (int k = 0; k < 4; ++k)
+    if (std::fabs(relative_error[k]) <= 0.5 * tolerance) next[k] = aimed[k];
+  return next;
+}
+
 PropertyStats property_stats(double target, const std::vector<double>& values) {
   PropertyStats p;
   p.target = target;
@@ -217,6 +226,7 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
   const int runs_per_verification = 2 * rock.realisations;
   const auto target = as_array(rock.target);
   regress::MicroParameters micro = rep.initial.micro;
+  std::array<double, 4> aimed = target;  // what the current proposal was inverted for
   std::optional<std::size_t> best;
   double last_iteration_seconds = 0.0;
   for (int it = 1;; ++it) {
@@ -258,10 +268,12 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
     std::optional<CorrectionPoint> before;
     if (rep.history.size() >= 2 && rep.history[rep.history.size() - 2].verification.complete)
       before = point(rep.history[rep.history.size() - 2]);
-    const std::array<double, 4> corrected =
-        corrected_targets(target, point(rec), before, rock.tolerance);
+    std::array<double, 4> error{};
+    for (int k = 0; k < 4; ++k) error[k] = v.properties[k].relative_error;
+    aimed = hold_settled(corrected_targets(target, point(rec), before, rock.tolerance), aimed,
+                         error, rock.tolerance);
     const regress::InversionResult next =
-        regress::invert_nlopt(req.relations, from_array(corrected), rock.phi_b_deg);
+        regress::invert_nlopt(req.relations, from_array(aimed), rock.phi_b_deg);
     micro = next.micro;
   }
   if (!best) {

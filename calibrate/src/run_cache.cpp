@@ -7,6 +7,8 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <memory>
+#include <mutex>
 #include <thread>
 
 #include "batch_internal.hpp"
@@ -97,12 +99,48 @@ const char* kind_name(solver::LabTestKind k) {
   return k == solver::LabTestKind::kUniaxialCompression ? "ucs" : "tension";
 }
 
+namespace {
+
+// Specimens by what makes them. A calibration tests the same seeds at every iteration and a UCS
+// and a tension test of one seed share a specimen, so each is generated once per process (genesis
+// is 2-5 s at w/d 45-60 against 60-130 s for the UCS test). Generated outside the lock: two
+// workers asking at once both generate it, and get identical specimens.
+class SpecimenCache {
+ public:
+  solver::Specimen get(const Scene& scene) {
+    const std::string key = canonical_specimen(scene.specimen);
+    {
+      std::lock_guard lock(mutex_);
+      for (const auto& [k, specimen] : entries_)
+        if (k == key) return *specimen;
+    }
+    auto made = std::make_shared<const solver::Specimen>(
+        solver::generate_specimen(scene.specimen, scene.flat_joint, scene.run));
+    std::lock_guard lock(mutex_);
+    if (entries_.size() >= kCapacity) entries_.erase(entries_.begin());  // the oldest
+    entries_.emplace_back(key, made);
+    return *made;
+  }
+
+ private:
+  // A calibration's verification and held-out specimens (2 x R) with room to spare; a few MB each.
+  static constexpr std::size_t kCapacity = 16;
+  std::mutex mutex_;
+  std::vector<std::pair<std::string, std::shared_ptr<const solver::Specimen>>> entries_;
+};
+
+SpecimenCache& specimen_cache() {
+  static SpecimenCache cache;
+  return cache;
+}
+
+}  // namespace
+
 SceneRuns run_scene_tests(const Scene& scene, const std::vector<solver::LabTestKind>& kinds,
                           db::RunStore* store) {
   SceneRuns out;
   auto specimen = [&]() -> const solver::Specimen& {
-    if (!out.specimen)
-      out.specimen = solver::generate_specimen(scene.specimen, scene.flat_joint, scene.run);
+    if (!out.specimen) out.specimen = specimen_cache().get(scene);
     return *out.specimen;
   };
   for (auto kind : kinds) {

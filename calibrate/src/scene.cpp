@@ -64,31 +64,37 @@ std::string scene_to_toml(const Scene& s) {
   return o.str();
 }
 
-std::string canonical_inputs(const Scene& s) {
+std::string canonical_specimen(const solver::SpecimenOptions& sp) {
   // 17 significant digits round-trip every double: inputs that differ in any bit differ here.
   std::ostringstream o;
   o.precision(17);
-  const auto& sp = s.specimen;
   const auto& g = sp.genesis;
-  const auto& fj = s.flat_joint;
-  const auto& ld = s.loading;
-  const auto& rc = s.run;
   o << "specimen " << sp.width << ' ' << sp.height << ' ' << sp.width_over_d << ' '
     << sp.radius_ratio << ' ' << sp.porosity << ' ' << sp.density << ' ' << sp.material_pressure
     << ' ' << sp.packing_modulus << ' ' << sp.installation_gap_ratio << ' ' << sp.installation_gap
     << ' ' << sp.seed << "\ngenesis " << g.cloud_radius_fraction << ' ' << g.expansion_stages << ' '
     << g.stage_steps << ' ' << g.rearrangement_ratio << ' ' << g.rearrangement_step_limit << ' '
     << g.pressure_tolerance << ' ' << g.packing_ratio << ' ' << g.servo_iteration_limit << ' '
-    << g.servo_steps << ' ' << g.servo_max_scale_step << ' ' << g.local_damping << "\nflat_joint "
-    << fj.E_star << ' ' << fj.stiffness_ratio << ' ' << fj.tensile_strength << ' ' << fj.cohesion
-    << ' ' << fj.friction_angle << ' ' << fj.friction << ' ' << fj.element_count << ' '
-    << fj.radius_multiplier << ' ' << fj.wall_E_star << "\ntest " << int(ld.kind) << ' '
-    << ld.platen_velocity << ' ' << ld.grip_velocity << ' ' << ld.strain_rate << ' '
-    << ld.stop_fraction << ' ' << ld.max_strain << ' ' << ld.grip_fraction << ' '
-    << ld.sample_strain << ' ' << ld.elastic_low << ' ' << ld.elastic_high << ' '
-    << ld.crack_initiation_fraction << ' ' << ld.elastic_min_points << ' ' << ld.isrm_low << ' '
-    << ld.isrm_high << ' ' << ld.quasi_static_ratio << "\nrun " << rc.local_damping << ' '
-    << rc.timestep_safety << ' ' << rc.density_scaling << ' ' << rc.record_cracks << '\n';
+    << g.servo_steps << ' ' << g.servo_max_scale_step << ' ' << g.local_damping << '\n';
+  return o.str();
+}
+
+std::string canonical_inputs(const Scene& s) {
+  std::ostringstream o;
+  o.precision(17);
+  const auto& fj = s.flat_joint;
+  const auto& ld = s.loading;
+  const auto& rc = s.run;
+  o << canonical_specimen(s.specimen) << "flat_joint " << fj.E_star << ' ' << fj.stiffness_ratio
+    << ' ' << fj.tensile_strength << ' ' << fj.cohesion << ' ' << fj.friction_angle << ' '
+    << fj.friction << ' ' << fj.element_count << ' ' << fj.radius_multiplier << ' '
+    << fj.wall_E_star << "\ntest " << int(ld.kind) << ' ' << ld.platen_velocity << ' '
+    << ld.grip_velocity << ' ' << ld.strain_rate << ' ' << ld.stop_fraction << ' ' << ld.max_strain
+    << ' ' << ld.grip_fraction << ' ' << ld.sample_strain << ' ' << ld.elastic_low << ' '
+    << ld.elastic_high << ' ' << ld.crack_initiation_fraction << ' ' << ld.elastic_min_points << ' '
+    << ld.isrm_low << ' ' << ld.isrm_high << ' ' << ld.quasi_static_ratio << "\nrun "
+    << rc.local_damping << ' ' << rc.timestep_safety << ' ' << rc.density_scaling << ' '
+    << rc.record_cracks << '\n';
   return o.str();
 }
 

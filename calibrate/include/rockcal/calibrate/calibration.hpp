@@ -121,6 +121,16 @@ std::array<double, 4> corrected_targets(const std::array<double, 4>& target,
                                         const std::optional<CorrectionPoint>& before,
                                         double tolerance);
 
+// A property already well inside the tolerance (|relative error| <= tolerance / 2) keeps the
+// target its proposal was inverted for (`aimed`) instead of being corrected again: re-correcting
+// it moves its micro-parameter by a fraction of a per cent, and through the coupling of the
+// relations (k* enters every one) that moves the properties still missing by more than the step
+// meant to fix them (Transjurane sandstone: a -0.8 % nu correction moved k* +2.3 % and cancelled a
+// -5 % step in c). With nu, E and TS held, a UCS correction moves c alone.
+std::array<double, 4> hold_settled(const std::array<double, 4>& corrected,
+                                   const std::array<double, 4>& aimed,
+                                   const std::array<double, 4>& relative_error, double tolerance);
+
 // Mean, COV, relative error and 95 % interval of the mean.
 PropertyStats property_stats(double target, const std::vector<double>& values);
 

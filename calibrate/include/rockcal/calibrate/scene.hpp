@@ -31,5 +31,7 @@ std::string scene_to_toml(const Scene& scene);
 // Every input that changes the numbers, in SI at full precision (17 digits), in a fixed order:
 // the text a run's content key is hashed from. Thread count and progress are not in it.
 std::string canonical_inputs(const Scene& scene);
+// The part of canonical_inputs that makes the specimen (genesis reads nothing else).
+std::string canonical_specimen(const solver::SpecimenOptions& specimen);
 
 }  // namespace rockcal::calibrate
