@@ -166,7 +166,8 @@ void add_study_command(CLI::App& app) {
                 "1,2,3,5,8; largest = reference)")
       ->delimiter(',');
   c->add_option("--density-scaling", a->options.density_scaling,
-                "density scaling settings: the timestep over the stable one (default 1,1.3,2; smallest = reference)")
+                "density scaling settings: the timestep over the stable one (default 1,1.3,2; "
+                "smallest = reference)")
       ->delimiter(',');
   c->add_option("--jobs", a->jobs, "runs in parallel (default: one per core)");
   c->add_option("--out", a->out, "output folder (default out/study_cost)");
