@@ -174,8 +174,8 @@ std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::st
                                  const std::string& study) {
   if (Cluster::get().distributed())
     return detail::run_batch_distributed(scenes, store_path, label, quiet, study);
-  // One job per lab test (detail::batch_jobs); each makes its own specimen (genesis is ~5 % of a
-  // UCS test).
+  // One job per lab test (detail::batch_jobs); the tests of one seed share a specimen through
+  // the specimen cache.
   const int threads = std::max(1, std::min<int>(workers, int(2 * scenes.size())));
   const std::vector<detail::BatchJob> jobs = detail::batch_jobs(scenes.size(), threads);
   std::vector<std::array<std::optional<SceneRuns>, 2>> parts(scenes.size());
@@ -190,7 +190,9 @@ std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::st
       std::count_if(jobs.begin(), jobs.end(), [](const detail::BatchJob& b) { return b.alone; }));
   const int alone_threads = alone_jobs > 0 ? std::max(1, threads / alone_jobs) : 1;
   if (alone_threads > 1) omp_set_max_active_levels(2);
-  std::atomic<int> shared_jobs_running{0};
+  // Counted down as they finish, so an `alone` job cannot slip in between another worker taking
+  // the last shared job and starting it.
+  std::atomic<int> shared_jobs_left{int(jobs.size()) - alone_jobs};
 #pragma omp parallel num_threads(threads)
   {
     std::optional<db::RunStore> store;  // one connection per worker
@@ -202,18 +204,17 @@ std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::st
       const detail::BatchJob job = jobs[n];
       Scene scene = scenes[job.scene];
       if (job.alone) {
-        // Every other job has been handed out (the alone ones come last): wait for them.
-        while (shared_jobs_running.load() > 0)
+        // The alone jobs come last: wait for every shared job to finish.
+        while (shared_jobs_left.load() > 0)
           std::this_thread::sleep_for(std::chrono::milliseconds(5));
         scene.run.threads = alone_threads;
       } else {
-        ++shared_jobs_running;
         scene.run.threads = 1;  // parallel runs
       }
       scene.run.progress = false;
       SceneRuns part =
           run_scene_tests(scene, {detail::kBatchKinds[job.kind]}, store ? &*store : nullptr);
-      if (!job.alone) --shared_jobs_running;
+      if (!job.alone) --shared_jobs_left;
       if (study_id && part.runs.front().record.status != "genesis_failed")
         store->add_to_study(*study_id, part.runs.front().key);
       parts[job.scene][job.kind] = std::move(part);
