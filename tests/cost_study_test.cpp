@@ -31,8 +31,7 @@ TEST(CostStudy, DeviationsAreFromEachKnobsSlowestSettingAndTheBasePointRunsOnce)
   ASSERT_EQ(rows.size(), 8u);
   // Distinct scenes: base, 2x velocity, w/d 5, density 4: 4 x 2 seeds x 2 tests; the realisation
   // knob reuses the base point's two seeds.
-  db::RunStore store(db.string());
-  EXPECT_EQ(store.run_count(), 16);
+  EXPECT_EQ(db::RunStore(db.string()).run_count(), 16);
 
   // The reference of each knob deviates by nothing; the knob's settings are its own runs.
   const auto row = [&](const std::string& knob, double value) -> const CostRow& {
@@ -75,7 +74,7 @@ TEST(CostStudy, DeviationsAreFromEachKnobsSlowestSettingAndTheBasePointRunsOnce)
     EXPECT_GT(r.cpu_seconds, 0.0) << r.knob;
     EXPECT_EQ(r.runs, 2 * r.realisations) << r.knob;
   }
-  std::filesystem::remove(db);
+  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + ext);
 }
 
 }  // namespace

@@ -17,10 +17,30 @@
 namespace rockcal::db {
 namespace {
 
+void remove_store(const std::string& path) {
+  std::error_code ignored;
+  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(path + ext, ignored);
+}
+
+// Every store a test makes is removed when the test program ends, whatever the outcome, so
+// repeated test runs leave nothing in the temporary directory.
+std::vector<std::string>& made_stores() {
+  static std::vector<std::string> paths;
+  return paths;
+}
+struct RemoveMadeStores : ::testing::Environment {
+  void TearDown() override {
+    for (const std::string& path : made_stores()) remove_store(path);
+  }
+};
+[[maybe_unused]] ::testing::Environment* const remove_made_stores =
+    ::testing::AddGlobalTestEnvironment(new RemoveMadeStores);
+
 std::string temp_db(const std::string& tag) {
   const std::string path =
       ::testing::TempDir() + "rockcal_" + tag + "_" + std::to_string(::getpid()) + ".db";
-  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(path + ext);
+  remove_store(path);
+  made_stores().push_back(path);
   return path;
 }
 
