@@ -39,11 +39,11 @@ class BatchProgress {
 
 // The lab tests of a batch in the order they are handed out. The UCS tests are the long ones, so
 // they go first and the tension tests fill the gaps. With `workers` in a pool, the UCS tests of an
-// incomplete last round (3 specimens on 2 workers: the third) are `alone`: they go last and run on
-// every core once the other jobs have finished. Started beside a running job they would
-// oversubscribe the cores, and a run whose threads meet at a barrier every step slows ~10-fold
-// when one of them is descheduled (measured: a 2-thread UCS test beside a 1-thread one ran at
-// 500 instead of 9000 steps/s).
+// incomplete last round (3 specimens on 2 workers: the third) are `alone`: they go last and run,
+// one after the other, on every core once the other jobs have finished. Started beside a running
+// job they would oversubscribe the cores, and a run whose threads meet at a barrier every step
+// slows ~10-fold when one of them is descheduled (measured: a 2-thread UCS test beside a 1-thread
+// one ran at 500 instead of 9000 steps/s).
 inline constexpr solver::LabTestKind kBatchKinds[] = {solver::LabTestKind::kUniaxialCompression,
                                                       solver::LabTestKind::kDirectTension};
 struct BatchJob {

@@ -1,15 +1,11 @@
 #include "rockcal/calibrate/run_cache.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <memory>
 #include <mutex>
-#include <thread>
 
 #include "batch_internal.hpp"
 #include "rockcal/calibrate/cluster.hpp"
@@ -184,43 +180,44 @@ std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::st
     if (!study.empty()) check.create_study(study, "{}");
   }
   detail::BatchProgress progress(label, jobs.size(), quiet);
-  // The `alone` jobs share the cores among themselves (results do not depend on the thread
-  // count, so the store key does not either).
-  const int alone_jobs = int(
-      std::count_if(jobs.begin(), jobs.end(), [](const detail::BatchJob& b) { return b.alone; }));
-  const int alone_threads = alone_jobs > 0 ? std::max(1, threads / alone_jobs) : 1;
-  if (alone_threads > 1) omp_set_max_active_levels(2);
-  // Counted down as they finish, so an `alone` job cannot slip in between another worker taking
-  // the last shared job and starting it.
-  std::atomic<int> shared_jobs_left{int(jobs.size()) - alone_jobs};
+  const std::size_t shared_jobs = std::size_t(
+      std::count_if(jobs.begin(), jobs.end(), [](const detail::BatchJob& b) { return !b.alone; }));
+  auto run_job = [&](const detail::BatchJob& job, int run_threads, db::RunStore* store,
+                     std::optional<long> study_id) {
+    Scene scene = scenes[job.scene];
+    scene.run.threads = run_threads;  // results do not depend on it, so the store key does not
+    scene.run.progress = false;
+    SceneRuns part = run_scene_tests(scene, {detail::kBatchKinds[job.kind]}, store);
+    if (study_id && part.runs.front().record.status != "genesis_failed")
+      store->add_to_study(*study_id, part.runs.front().key);
+    parts[job.scene][job.kind] = std::move(part);
+#pragma omp critical(batch_progress)
+    progress.finished_one();
+  };
+  auto open_store = [&](std::optional<db::RunStore>& store, std::optional<long>& study_id) {
+    if (!store_path.empty()) store.emplace(store_path);  // one connection per worker
+    if (store && !study.empty()) study_id = store->find_study(study);
+  };
 #pragma omp parallel num_threads(threads)
   {
-    std::optional<db::RunStore> store;  // one connection per worker
-    if (!store_path.empty()) store.emplace(store_path);
-    const std::optional<long> study_id =
-        store && !study.empty() ? store->find_study(study) : std::nullopt;
+    std::optional<db::RunStore> store;
+    std::optional<long> study_id;
+    open_store(store, study_id);
 #pragma omp for schedule(dynamic, 1)
-    for (std::size_t n = 0; n < jobs.size(); ++n) {
-      const detail::BatchJob job = jobs[n];
-      Scene scene = scenes[job.scene];
-      if (job.alone) {
-        // The alone jobs come last: wait for every shared job to finish.
-        while (shared_jobs_left.load() > 0)
-          std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        scene.run.threads = alone_threads;
-      } else {
-        scene.run.threads = 1;  // parallel runs
-      }
-      scene.run.progress = false;
-      SceneRuns part =
-          run_scene_tests(scene, {detail::kBatchKinds[job.kind]}, store ? &*store : nullptr);
-      if (!job.alone) --shared_jobs_left;
-      if (study_id && part.runs.front().record.status != "genesis_failed")
-        store->add_to_study(*study_id, part.runs.front().key);
-      parts[job.scene][job.kind] = std::move(part);
-#pragma omp critical(batch_progress)
-      progress.finished_one();
-    }
+    for (std::size_t n = 0; n < shared_jobs; ++n)
+      run_job(jobs[n], 1, store ? &*store : nullptr, study_id);
+  }
+  // The alone jobs, once every shared job has finished, one after the other on every core. They
+  // run here, outside the pool's region, so that each step's parallel region is a top-level one:
+  // libgomp keeps the threads of those, but starts new threads for a nested region every time
+  // (measured: ~12 us per top-level region, ~300 us per nested one, and a UCS test takes ~200 000
+  // steps).
+  if (shared_jobs < jobs.size()) {
+    std::optional<db::RunStore> store;
+    std::optional<long> study_id;
+    open_store(store, study_id);
+    for (std::size_t n = shared_jobs; n < jobs.size(); ++n)
+      run_job(jobs[n], threads, store ? &*store : nullptr, study_id);
   }
   progress.end();
   std::vector<SceneRuns> out(scenes.size());
