@@ -4,6 +4,7 @@
 #include "rockcal/calibrate/calibration.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -51,8 +52,12 @@ TEST(Calibration, ConvergesOnATargetTheSolverMade) {
   req.relations = regress::paper_relations();
   req.workers = 2;
   req.progress = false;
-  const std::string db = (std::filesystem::temp_directory_path() / "rockcal_calibration_test.db");
-  std::filesystem::remove(db);
+  const std::string db = std::filesystem::temp_directory_path() /
+                         ("rockcal_calibration_" + std::to_string(getpid()) + ".db");
+  const auto remove_store = [&] {
+    for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(db + ext);
+  };
+  remove_store();
   req.store_path = db;
   const CalibrationReport rep = calibrate_rock(req);
   ASSERT_EQ(rep.status, "calibrated") << rep.message;
@@ -77,19 +82,21 @@ TEST(Calibration, ConvergesOnATargetTheSolverMade) {
     EXPECT_GE(accepted, 0.9 * lo) << k;
     EXPECT_LE(accepted, 1.1 * hi) << k;
   }
-  // Every run is in the store and in the calibration's study; the held-out seeds are fresh.
-  db::RunStore store(db);
-  const auto study = store.find_study(rep.study);
-  ASSERT_TRUE(study.has_value());
-  EXPECT_EQ(long(store.study_runs(*study).size()), store.run_count());
-  for (auto s : rep.held_out.seeds)
-    for (auto v : rep.verification.seeds) EXPECT_NE(s, v);
-  // The same request again reuses every run: same answer, nothing recomputed.
-  const long runs = store.run_count();
-  const CalibrationReport again = calibrate_rock(req);
-  EXPECT_EQ(store.run_count(), runs);
-  EXPECT_EQ(again.verification.micro.c_MPa, rep.verification.micro.c_MPa);
-  std::filesystem::remove(db);
+  {
+    // Every run is in the store and in the calibration's study; the held-out seeds are fresh.
+    db::RunStore store(db);
+    const auto study = store.find_study(rep.study);
+    ASSERT_TRUE(study.has_value());
+    EXPECT_EQ(long(store.study_runs(*study).size()), store.run_count());
+    for (auto s : rep.held_out.seeds)
+      for (auto v : rep.verification.seeds) EXPECT_NE(s, v);
+    // The same request again reuses every run: same answer, nothing recomputed.
+    const long runs = store.run_count();
+    const CalibrationReport again = calibrate_rock(req);
+    EXPECT_EQ(store.run_count(), runs);
+    EXPECT_EQ(again.verification.micro.c_MPa, rep.verification.micro.c_MPa);
+  }  // the store closes before its files are removed
+  remove_store();
 }
 
 TEST(Calibration, SecantStepLandsWhereTheRatioStepOscillates) {
