@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Calibrates the five shipped thesis rocks with their rock files' defaults (w/d, 3 realisations,
-# 2 % tolerance, 30 runs / 10 min budget) and prints one summary line per rock. Every run goes to
-# the store, so a rerun reuses what is there (pass a fresh --db to measure run times).
+# 2 % tolerance, 30 runs / 10 min budget, Hawkesbury 25 min) and prints one summary line per
+# rock. Every run goes to the store, so a rerun reuses what is there (pass a fresh --db to measure
+# run times).
 #   [ROCKCAL=path/to/rockcal] scripts/calibrate_thesis_rocks.sh [DB] [OUT]
 set -uo pipefail
 cd "$(dirname "$0")/.."
