@@ -35,7 +35,7 @@ target_compile_definitions(refusal_tests PRIVATE ROCKCAL_EXE="$<TARGET_FILE:rock
                            ROCKCAL_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(refusal_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(calibrate_tests calibration_test.cpp cost_study_test.cpp)
+add_executable(calibrate_tests calibration_test.cpp cost_study_test.cpp specimen_cache_test.cpp)
 target_link_libraries(calibrate_tests PRIVATE rockcal_calibrate GTest::gtest_main)
 gtest_discover_tests(calibrate_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 

@@ -104,7 +104,7 @@ namespace {
 class SpecimenCache {
  public:
   solver::Specimen get(const Scene& scene) {
-    const std::string key = canonical_specimen(scene.specimen);
+    const std::string key = genesis_inputs(scene);
     {
       std::lock_guard lock(mutex_);
       for (const auto& [k, specimen] : entries_)

@@ -79,6 +79,13 @@ std::string canonical_specimen(const solver::SpecimenOptions& sp) {
   return o.str();
 }
 
+std::string genesis_inputs(const Scene& s) {
+  std::ostringstream o;
+  o.precision(17);
+  o << canonical_specimen(s.specimen) << "genesis_run " << s.run.timestep_safety << '\n';
+  return o.str();
+}
+
 std::string canonical_inputs(const Scene& s) {
   std::ostringstream o;
   o.precision(17);

@@ -31,7 +31,12 @@ std::string scene_to_toml(const Scene& scene);
 // Every input that changes the numbers, in SI at full precision (17 digits), in a fixed order:
 // the text a run's content key is hashed from. Thread count and progress are not in it.
 std::string canonical_inputs(const Scene& scene);
-// The part of canonical_inputs that makes the specimen (genesis reads nothing else).
+// The specimen part of canonical_inputs.
 std::string canonical_specimen(const solver::SpecimenOptions& specimen);
+// Every input of the scene that changes the specimen genesis makes: the specimen options and the
+// run's timestep safety (the packing is stepped with the run's timestep rule; genesis sets its own
+// damping, density scaling and recording, and only validates the bond properties). The key of the
+// per-process specimen cache.
+std::string genesis_inputs(const Scene& scene);
 
 }  // namespace rockcal::calibrate
