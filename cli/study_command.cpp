@@ -18,6 +18,7 @@
 #include "rockcal/calibrate/studies.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "scene_file.hpp"
+#include "study_lookup.hpp"
 
 namespace rockcal::cli {
 namespace {
@@ -66,7 +67,7 @@ void execute(const CostArgs& a) {
   const int workers = a.jobs > 0 ? a.jobs : int(std::max(1u, std::thread::hardware_concurrency()));
   std::string name =
       fmt::format("study/cost/wd{:g}/R{}", a.width_over_d, a.options.base_realisations);
-  if (!a.scene.empty()) name += "/" + a.scene;
+  if (!a.scene.empty()) name += "/" + scene_label(a.scene);
   const std::vector<calibrate::CostRow> rows =
       calibrate::run_cost_study(name, base, a.options, store_path, workers, a.no_progress);
   if (!cluster.coordinator()) return;

@@ -29,4 +29,17 @@ inline OpenStudy open_study(const std::string& db_flag, const std::string& study
   return s;
 }
 
+// The part of a study's name that says which scene file it ran: the path relative to the working
+// directory in normal form, so `data/s.toml`, `./data/s.toml` and its absolute path name one
+// study (runs are keyed by content either way; the name only groups them).
+inline std::string scene_label(const std::string& scene_path) {
+  std::error_code ec;
+  std::filesystem::path p = std::filesystem::path(scene_path).lexically_normal();
+  if (p.is_absolute()) {
+    const std::filesystem::path relative = std::filesystem::proximate(p, ec);
+    if (!ec && !relative.empty()) p = relative;
+  }
+  return p.generic_string();
+}
+
 }  // namespace rockcal::cli

@@ -21,6 +21,7 @@
 #include "rockcal/calibrate/studies.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "scene_file.hpp"
+#include "study_lookup.hpp"
 
 namespace rockcal::cli {
 namespace {
@@ -128,7 +129,7 @@ int execute(const SweepArgs& a) {
       fmt::format("sweep/{}/wd{:g}/R{}", a.kind, base.specimen.width_over_d, realisations);
   if (a.kind == "design") name += fmt::format("/n{}/seed{}", a.count, a.design_seed);
   if (a.kind == "resolution") name += fmt::format("/wd{:g}", fmt::join(a.w_over_d, "-"));
-  if (!a.scene.empty()) name += "/" + a.scene;
+  if (!a.scene.empty()) name += "/" + scene_label(a.scene);
   const std::vector<StudyRow> rows =
       calibrate::run_study(name, points, realisations, store_path, workers, a.no_progress);
   if (!cluster.coordinator()) return 0;
