@@ -11,6 +11,7 @@
 
 #include "rockcal/calibrate/run_cache.hpp"
 #include "rockcal/db/run_store.hpp"
+#include "temporary_store.hpp"
 
 namespace rockcal::calibrate {
 namespace {
@@ -52,12 +53,8 @@ TEST(Calibration, ConvergesOnATargetTheSolverMade) {
   req.relations = regress::paper_relations();
   req.workers = 2;
   req.progress = false;
-  const std::string db = std::filesystem::temp_directory_path() /
-                         ("rockcal_calibration_" + std::to_string(getpid()) + ".db");
-  const auto remove_store = [&] {
-    for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(db + ext);
-  };
-  remove_store();
+  const rockcal::testing::TemporaryStore store_file("calibration");
+  const std::string& db = store_file.path();
   req.store_path = db;
   const CalibrationReport rep = calibrate_rock(req);
   ASSERT_EQ(rep.status, "calibrated") << rep.message;
@@ -95,8 +92,7 @@ TEST(Calibration, ConvergesOnATargetTheSolverMade) {
     const CalibrationReport again = calibrate_rock(req);
     EXPECT_EQ(store.run_count(), runs);
     EXPECT_EQ(again.verification.micro.c_MPa, rep.verification.micro.c_MPa);
-  }  // the store closes before its files are removed
-  remove_store();
+  }  // the store closes before store_file removes its files
 }
 
 TEST(Calibration, SecantStepLandsWhereTheRatioStepOscillates) {

@@ -11,14 +11,13 @@
 #include "rockcal/calibrate/run_cache.hpp"
 #include "rockcal/calibrate/studies.hpp"
 #include "rockcal/db/run_store.hpp"
+#include "temporary_store.hpp"
 
 namespace rockcal::calibrate {
 namespace {
 
 TEST(CostStudy, DeviationsAreFromEachKnobsSlowestSettingAndTheBasePointRunsOnce) {
-  const std::filesystem::path db =
-      std::filesystem::temp_directory_path() / ("rockcal_cost_" + std::to_string(getpid()) + ".db");
-  std::filesystem::remove(db);
+  const rockcal::testing::TemporaryStore db("cost");
   Scene base = sensitivity_base();
   base.specimen.width_over_d = 6;
   CostOptions o;
@@ -27,11 +26,11 @@ TEST(CostStudy, DeviationsAreFromEachKnobsSlowestSettingAndTheBasePointRunsOnce)
   o.realisations = {1, 2};
   o.density_scaling = {1, 4};
   o.base_realisations = 2;
-  const std::vector<CostRow> rows = run_cost_study("cost", base, o, db.string(), 2, true);
+  const std::vector<CostRow> rows = run_cost_study("cost", base, o, db.path(), 2, true);
   ASSERT_EQ(rows.size(), 8u);
   // Distinct scenes: base, 2x velocity, w/d 5, density 4: 4 x 2 seeds x 2 tests; the realisation
   // knob reuses the base point's two seeds.
-  EXPECT_EQ(db::RunStore(db.string()).run_count(), 16);
+  EXPECT_EQ(db::RunStore(db.path()).run_count(), 16);
 
   // The reference of each knob deviates by nothing; the knob's settings are its own runs.
   const auto row = [&](const std::string& knob, double value) -> const CostRow& {
@@ -74,7 +73,6 @@ TEST(CostStudy, DeviationsAreFromEachKnobsSlowestSettingAndTheBasePointRunsOnce)
     EXPECT_GT(r.cpu_seconds, 0.0) << r.knob;
     EXPECT_EQ(r.runs, 2 * r.realisations) << r.knob;
   }
-  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + ext);
 }
 
 }  // namespace

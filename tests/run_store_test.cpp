@@ -14,13 +14,12 @@
 #include <sstream>
 #include <thread>
 
+#include "temporary_store.hpp"
+
 namespace rockcal::db {
 namespace {
 
-void remove_store(const std::string& path) {
-  std::error_code ignored;
-  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(path + ext, ignored);
-}
+using rockcal::testing::remove_store_files;
 
 // Every store a test makes is removed when the test program ends, whatever the outcome, so
 // repeated test runs leave nothing in the temporary directory.
@@ -30,7 +29,7 @@ std::vector<std::string>& made_stores() {
 }
 struct RemoveMadeStores : ::testing::Environment {
   void TearDown() override {
-    for (const std::string& path : made_stores()) remove_store(path);
+    for (const std::string& path : made_stores()) remove_store_files(path);
   }
 };
 [[maybe_unused]] ::testing::Environment* const remove_made_stores =
@@ -39,7 +38,7 @@ struct RemoveMadeStores : ::testing::Environment {
 std::string temp_db(const std::string& tag) {
   const std::string path =
       ::testing::TempDir() + "rockcal_" + tag + "_" + std::to_string(::getpid()) + ".db";
-  remove_store(path);
+  remove_store_files(path);
   made_stores().push_back(path);
   return path;
 }
