@@ -3,10 +3,8 @@
 #include "rockcal/calibrate/cost_study.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <filesystem>
 
 #include "rockcal/calibrate/run_cache.hpp"
 #include "rockcal/calibrate/studies.hpp"
