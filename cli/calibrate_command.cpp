@@ -3,6 +3,7 @@
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -17,6 +18,7 @@
 #include "regress_files.hpp"
 #include "rock_file.hpp"
 #include "rockcal/calibrate/calibration.hpp"
+#include "rockcal/calibrate/cluster.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "scene_file.hpp"
 
@@ -37,15 +39,67 @@ void check(bool ok, const std::string& message) {
 
 const char* const kUnits[] = {"MPa", "MPa", "GPa", ""};
 
-void print_table(const char* title, const calibrate::Verification& v) {
-  std::cout << fmt::format("{} (seeds {}):\n", title, fmt::join(v.seeds, ", "));
-  std::cout << "  property      target        mean     COV   rel. error   95 % interval\n";
+// 0 calibrated, 2 runs failed, 4 unreachable, 5 an estimate outside the tolerance, 6 every
+// estimate inside but an interval wider than it (not pinned down), 7 pinned down but the fresh
+// batch disagreed (or there was none).
+int exit_code(const std::string& status) {
+  if (status == "calibrated") return 0;
+  if (status == "runs_failed") return 2;
+  if (status == "unreachable") return 4;
+  if (status == "not_pinned_down") return 6;
+  if (status == "held_out_disagrees") return 7;
+  return 5;  // tolerance_not_met
+}
+
+std::string seed_range(const std::vector<std::uint64_t>& seeds) {
+  if (seeds.empty()) return "none";
+  const auto [lo, hi] = std::minmax_element(seeds.begin(), seeds.end());
+  return std::uint64_t(seeds.size()) == *hi - *lo + 1 ? fmt::format("{}-{}", *lo, *hi)
+                                                      : fmt::format("{} seeds", seeds.size());
+}
+
+// The population estimate at the accepted proposal: target, estimate, COV of the specimens,
+// relative error, 95 % interval of the estimate, the specimens it rests on, pinned down or not.
+void print_population(const calibrate::CalibrationReport& rep) {
+  const auto& pop = rep.population;
+  std::cout << fmt::format(
+      "population estimate at the accepted proposal ({} UCS and {} tension tests, seeds {}, "
+      "pooled over {} batch(es)):\n",
+      rep.ucs_tests, rep.tension_tests, seed_range(rep.verification.seeds), rep.history.size());
+  std::cout << "  property      target    estimate     COV   rel. error   95 % interval         "
+               "specimens  pinned\n";
   for (int k = 0; k < 4; ++k) {
-    const auto& p = v.properties[k];
+    const auto& e = pop.estimate[k];
     std::cout << fmt::format(
-        "  {:<4} {:>4}  {:>9.4g}  {:>10.4g}  {:5.1f} %   {:+7.2f} %   [{:.4g}, {:.4g}]\n",
-        calibrate::kPropertyNames[k], kUnits[k], p.target, p.mean, 100 * p.cov,
-        100 * p.relative_error, p.ci_low, p.ci_high);
+        "  {:<4} {:>4}  {:>9.4g}  {:>10.4g}  {:5.1f} %   {:+7.2f} %   [{:+.2f}, {:+.2f}] %   {:>9} "
+        " "
+        "{}\n",
+        calibrate::kPropertyNames[k], kUnits[k], pop.target[k], e.mean, 100 * e.cov(),
+        100 * pop.relative_error[k], 100 * (e.ci_low / pop.target[k] - 1),
+        100 * (e.ci_high / pop.target[k] - 1), e.specimens, pop.pinned[k] ? "yes" : "no");
+  }
+}
+
+// The held-out check: the last batch's means against what the earlier specimens predicted.
+void print_held_out(const calibrate::CalibrationReport& rep) {
+  const auto& h = rep.held_out;
+  if (!rep.held_out_prediction) {
+    std::cout << "held-out check: none (the budget ended after the first batch)\n";
+    return;
+  }
+  const auto& last = rep.history.back();
+  std::cout << fmt::format(
+      "held-out check (batch {}: {} UCS and {} tension tests on fresh seeds {}, predicted before "
+      "they ran):\n",
+      last.iteration, h.ucs_tests, h.tension_tests, seed_range(h.seeds));
+  std::cout << "  property    predicted   95 % interval          batch mean   rel. error  agrees\n";
+  for (int k = 0; k < 4; ++k) {
+    const auto& p = rep.held_out_prediction->estimate[k];
+    const auto& b = h.properties[k];
+    std::cout << fmt::format(
+        "  {:<4} {:>4}  {:>9.4g}  [{:.4g}, {:.4g}]  {:>14.4g}   {:+7.2f} %   {}\n",
+        calibrate::kPropertyNames[k], kUnits[k], p.mean, p.ci_low, p.ci_high, b.mean,
+        100 * b.relative_error, last.agrees[k] ? "yes" : "NO");
   }
 }
 
@@ -90,23 +144,38 @@ int execute(const CalibrateArgs& a) {
     probe.source = a.rock;
     validate_scene(probe);
   }
-  prepare_output_dir("--out", a.out);
+  // Under mpirun every rank got here with the same validated input; rank 0 alone writes files and
+  // the store, the others compute runs and follow the same loop (calibrate/cluster.hpp).
+  calibrate::Cluster& cluster = calibrate::Cluster::get();
+  cluster.expect_batch();
+  const bool coordinator = cluster.coordinator();
+  if (coordinator) prepare_output_dir("--out", a.out);
   req.store_path = a.no_db ? std::string() : (a.db.empty() ? db::RunStore::default_path() : a.db);
-  if (!req.store_path.empty()) db::RunStore check_store(req.store_path);
+  if (!req.store_path.empty() && coordinator) db::RunStore check_store(req.store_path);
   req.workers = a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   req.force = a.force;
   req.progress = !a.no_progress && !a.json;
-  const bool talk = !a.json;
+  const bool talk = !a.json && coordinator;
   req.on_iteration = [&](const calibrate::IterationRecord& it) {
     if (!talk) return;
     const auto& v = it.verification;
     std::cout << fmt::format(
-        "iteration {}: k* {:.4f}  E* {:.3f} GPa  t {:.3f} MPa  c {:.3f} MPa  ->", it.iteration,
-        v.micro.k_star, v.micro.E_star_GPa, v.micro.t_MPa, v.micro.c_MPa);
-    for (int k = 0; k < 4; ++k)
-      std::cout << fmt::format("  {} {:+.2f} %", calibrate::kPropertyNames[k],
-                               100 * v.properties[k].relative_error);
-    std::cout << fmt::format("   ({} runs, {:.0f} s)\n", it.cumulative_runs,
+        "iteration {}: k* {:.4f}  E* {:.3f} GPa  t {:.3f} MPa  c {:.3f} MPa  {} UCS + {} tension "
+        "(seeds {})\n",
+        it.iteration, v.micro.k_star, v.micro.E_star_GPa, v.micro.t_MPa, v.micro.c_MPa, v.ucs_tests,
+        v.tension_tests, seed_range(v.seeds));
+    std::cout << "  estimate:";
+    for (int k = 0; k < 4; ++k) {
+      const auto& e = it.estimate.estimate[k];
+      const double t = it.estimate.target[k];
+      std::cout << fmt::format("  {} {:+.2f} % [{:+.1f}, {:+.1f}]", calibrate::kPropertyNames[k],
+                               100 * it.estimate.relative_error[k], 100 * (e.ci_low / t - 1),
+                               100 * (e.ci_high / t - 1));
+    }
+    if (it.prediction)
+      std::cout << fmt::format("   batch {} its prediction",
+                               it.check_agrees ? "agreed with" : "did NOT agree with");
+    std::cout << fmt::format("\n  -> {}   ({} runs, {:.0f} s)\n", it.decision, it.cumulative_runs,
                              it.cumulative_wall_seconds);
     std::cout.flush();
   };
@@ -115,46 +184,78 @@ int execute(const CalibrateArgs& a) {
         << fmt::format(
                "{}: target UCS {:g} MPa, TS {:g} MPa, E {:g} GPa, nu {:g}; phi_b {:g} deg, w/d "
                "{:g}, "
-               "{} realisations, tolerance {:g} %, budget {} runs / {:g} min; relations: {}\n",
+               "batches of at least {}, tolerance {:g} %, budget {} runs / {:g} min; relations: "
+               "{}\n",
                rock.name, rock.target.ucs_MPa, rock.target.ts_MPa, rock.target.E_GPa,
-               rock.target.nu, rock.phi_b_deg, rock.width_over_d, rock.realisations,
+               rock.target.nu, rock.phi_b_deg, rock.width_over_d,
+               fmt::format("{} UCS + {} tension tests{}",
+                           calibrate::minimum_batch(rock, req.workers).ucs,
+                           calibrate::minimum_batch(rock, req.workers).tension,
+                           rock.realisations == 0 ? " (auto)" : ""),
                100 * rock.tolerance, rock.budget_runs, rock.budget_minutes, req.relations.source)
         << std::flush;
   const calibrate::CalibrationReport rep = calibrate::calibrate_rock(req);
+  if (!coordinator) return exit_code(rep.status);
   const std::string json = calibrate::report_json(req, rep);
   // An unreachable target ran nothing: it is reported on stdout and leaves --out as it was.
   if (rep.status != "unreachable") std::ofstream(a.out + "/calibration.json") << json << "\n";
   if (!rep.history.empty()) {
     std::ofstream csv(a.out + "/calibration_history.csv");
-    csv << "iteration,cumulative_runs,cumulative_wall_seconds,largest_error,k_star,E_star_GPa,"
-           "t_MPa,c_MPa,error_UCS,error_TS,error_E,error_nu\n";
-    Series largest{"largest of the four", {}, {}, true};
-    std::array<Series, 4> each;
-    for (int k = 0; k < 4; ++k)
-      each[k] = {std::string("|error| ") + calibrate::kPropertyNames[k], {}, {}, false};
+    csv << "iteration,ucs_tests,tension_tests,cumulative_runs,cumulative_wall_seconds,"
+           "largest_error,k_star,E_star_GPa,t_MPa,c_MPa";
+    for (const char* name : calibrate::kPropertyNames)
+      csv << ",error_" << name << ",ci_low_" << name << ",ci_high_" << name << ",specimens_" << name
+          << ",batch_error_" << name;
+    csv << ",check_agrees,decision\n";
+    // Per property: the estimate's |error| with its 95 % interval as a band (two dashed edges),
+    // and the held-out points: each batch's own mean at the time it ran, predicted before.
+    std::vector<Series> plot;
+    std::array<Series, 4> each, low, high, batch;
+    for (int k = 0; k < 4; ++k) {
+      const std::string name = calibrate::kPropertyNames[k];
+      each[k] = {"error " + name, {}, {}, false};
+      low[k] = {name + " 95 % interval", {}, {}, false};
+      high[k] = {"", {}, {}, false};
+      batch[k] = {"held-out batch " + name, {}, {}, true};
+    }
     for (const auto& it : rep.history) {
       const auto& v = it.verification;
-      csv << it.iteration << ',' << it.cumulative_runs << ',' << it.cumulative_wall_seconds << ','
-          << v.largest_error << ',' << v.micro.k_star << ',' << v.micro.E_star_GPa << ','
-          << v.micro.t_MPa << ',' << v.micro.c_MPa;
-      for (int k = 0; k < 4; ++k) csv << ',' << v.properties[k].relative_error;
-      csv << '\n';
-      if (!std::isfinite(v.largest_error)) continue;
-      largest.x.push_back(it.cumulative_wall_seconds);
-      largest.y.push_back(100 * v.largest_error);
+      const auto& e = it.estimate;
+      csv << it.iteration << ',' << v.ucs_tests << ',' << v.tension_tests << ','
+          << it.cumulative_runs << ',' << it.cumulative_wall_seconds << ',' << e.largest_error
+          << ',' << v.micro.k_star << ',' << v.micro.E_star_GPa << ',' << v.micro.t_MPa << ','
+          << v.micro.c_MPa;
+      for (int k = 0; k < 4; ++k)
+        csv << ',' << e.relative_error[k] << ',' << e.estimate[k].ci_low / e.target[k] - 1 << ','
+            << e.estimate[k].ci_high / e.target[k] - 1 << ',' << e.estimate[k].specimens << ','
+            << v.properties[k].relative_error;
+      csv << ',' << (it.prediction ? (it.check_agrees ? "yes" : "no") : "") << ",\"" << it.decision
+          << "\"\n";
+      const double t = it.cumulative_wall_seconds;
       for (int k = 0; k < 4; ++k) {
-        each[k].x.push_back(it.cumulative_wall_seconds);
-        each[k].y.push_back(100 * std::fabs(v.properties[k].relative_error));
+        if (!std::isfinite(e.relative_error[k])) continue;
+        each[k].x.push_back(t);
+        each[k].y.push_back(100 * e.relative_error[k]);
+        low[k].x.push_back(t);
+        low[k].y.push_back(100 * (e.estimate[k].ci_low / e.target[k] - 1));
+        high[k].x.push_back(t);
+        high[k].y.push_back(100 * (e.estimate[k].ci_high / e.target[k] - 1));
+        if (it.prediction && std::isfinite(v.properties[k].relative_error)) {
+          batch[k].x.push_back(t);
+          batch[k].y.push_back(100 * v.properties[k].relative_error);
+        }
       }
     }
-    Series tol{fmt::format("tolerance {:g} %", 100 * rock.tolerance),
-               {0.0, rep.wall_seconds},
-               {100 * rock.tolerance, 100 * rock.tolerance},
-               false};
-    std::vector<Series> plot{largest, each[0], each[1], each[2], each[3], tol};
+    for (int k = 0; k < 4; ++k) plot.insert(plot.end(), {each[k], low[k], high[k], batch[k]});
+    for (double sign : {1.0, -1.0})
+      plot.push_back({sign > 0 ? fmt::format("tolerance +-{:g} %", 100 * rock.tolerance) : "",
+                      {0.0, rep.wall_seconds},
+                      {sign * 100 * rock.tolerance, sign * 100 * rock.tolerance},
+                      false});
     write_svg_plot(a.out + "/calibration_error_vs_time.svg", plot,
-                   {"Calibration of " + rock.name + ": error against run time",
-                    "cumulative wall time [s]", "relative error of the mean [%]", false});
+                   {"Calibration of " + rock.name +
+                        ": population estimate's error (95 % interval) against run time",
+                    "cumulative wall time [s]", "relative error [%]", false});
   }
   if (a.json) {
     std::cout << json << "\n";
@@ -169,22 +270,14 @@ int execute(const CalibrateArgs& a) {
             p.ucs_MPa, p.ts_MPa, p.E_GPa, p.nu, p.ucs_MPa / p.ts_MPa);
       std::cout << "  no DEM run was made; --force runs it anyway\n";
     } else if (!rep.history.empty()) {
-      print_table("verification", rep.verification);
-      print_table("held-out check", rep.held_out);
+      print_population(rep);
+      print_held_out(rep);
       const auto& m = rep.verification.micro;
       std::cout << fmt::format(
           "micro-parameters: k* = {:.4f}  E* = {:.4f} GPa  t = {:.4f} MPa  c = {:.4f} MPa  "
           "phi_b = {:g} deg  mu = {:g}  N_r = {}\n",
           m.k_star, m.E_star_GPa, m.t_MPa, m.c_MPa, rock.phi_b_deg, rock.friction,
           rock.element_count);
-      if (!rep.per_realisation.empty())
-        std::cout << fmt::format(
-            "spread of the proposal over the {} realisations (each corrected alone): COV k* "
-            "{:.1f} %  E* {:.1f} %  t {:.1f} %  c {:.1f} %\n",
-            rep.per_realisation.size(), 100 * rep.micro_cov[0], 100 * rep.micro_cov[1],
-            100 * rep.micro_cov[2], 100 * rep.micro_cov[3]);
-      std::cout << fmt::format("held-out means {} the verification's within their 95 % interval\n",
-                               rep.held_out_agrees ? "agree with" : "do NOT agree with");
     }
     std::cout << fmt::format("[{}] {} ({} runs, {:.0f} s)", rep.status, rep.message, rep.runs,
                              rep.wall_seconds);
@@ -193,10 +286,7 @@ int execute(const CalibrateArgs& a) {
       std::cout << ", calibration_history.csv, calibration_error_vs_time.svg";
     std::cout << "\n";
   }
-  if (rep.status == "calibrated") return 0;
-  if (rep.status == "unreachable") return 4;
-  if (rep.status == "runs_failed") return 2;
-  return 5;  // tolerance not met
+  return exit_code(rep.status);
 }
 
 }  // namespace
@@ -215,8 +305,10 @@ void add_calibrate_command(CLI::App& app) {
   c->add_option("--scene", a->scene, "scene TOML for loading/run options (default: built-in)")
       ->check(CLI::ExistingFile);
   c->add_option("--tol", a->tol, "relative tolerance on each mean (default: rock file, 0.02)");
-  c->add_option("--realisations", a->realisations, "specimens per verification (default 3)");
-  c->add_option("--budget-runs", a->budget_runs, "lab-test runs allowed (default 30)");
+  c->add_option("--realisations", a->realisations,
+                "minimum UCS tests per batch (default: rock file, auto = one per core, >= 2; "
+                "tension tests: three times as many)");
+  c->add_option("--budget-runs", a->budget_runs, "lab-test runs allowed (default: rock file)");
   c->add_option("--budget-minutes", a->budget_minutes, "wall minutes allowed (default 10)");
   c->add_option("--wd", a->width_over_d, "override the rock's w/d (a quick check at small w/d)");
   c->add_option("--threads", a->threads, "parallel runs (default: one per core)");

@@ -20,7 +20,9 @@ int run_cli(int argc, char** argv) {
       "measured (status and reason printed, no numbers); 3 input refused (the message names the "
       "file or flag, the key and the allowed range); 4 a target the relations cannot reach "
       "(invert, calibrate: the nearest feasible point is printed); 5 calibrate did not meet its "
-      "tolerance within the budget (the property that missed is named).");
+      "tolerance within the budget (the property that missed is named); 6 calibrate's estimates "
+      "are within the tolerance but an interval is wider (not pinned down: the property and its "
+      "interval are named); 7 calibrate's fresh held-out batch disagreed with its estimate.");
   int verbosity = 0;
   bool quiet = false;
   app.add_flag("-v,--verbose", verbosity, "more log output (-v info, -vv debug)");
@@ -126,10 +128,12 @@ int main(int argc, char** argv) {
   const Cluster& cluster = Cluster::get();
   int code = 0;
   const std::string command = command_word(argc, argv);
-  if (cluster.distributed() && command != "sweep" && command != "study") {
-    // Only studies are spread over ranks; anything else would run N times against one store.
+  if (cluster.distributed() && command != "sweep" && command != "study" && command != "calibrate") {
+    // Only studies and calibrations are spread over ranks; anything else would run N times
+    // against one store.
     if (cluster.coordinator())
-      std::cerr << "rockcal: only `rockcal sweep ...` and `rockcal study ...` run under mpirun ("
+      std::cerr << "rockcal: only `rockcal sweep ...`, `rockcal study ...` and `rockcal "
+                   "calibrate ...` run under mpirun ("
                 << cluster.size() << " ranks here); run `rockcal " << command_word(argc, argv)
                 << "` without mpirun\n";
     code = 3;

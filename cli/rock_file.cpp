@@ -51,6 +51,31 @@ Field integer(int& target, int lo, int hi) {
   }};
 }
 
+// A specimen seed: an integer in [1, 2^62] (the batches count up from it).
+Field seed(std::uint64_t& target) {
+  return {[&target](const toml::node& n, const std::string& w) {
+    const auto v = n.value<std::int64_t>();
+    if (!v || !n.is_integer()) throw InputError(w + " must be an integer");
+    if (*v < 1 || *v > (std::int64_t(1) << 62))
+      throw InputError(fmt::format("{} = {} is outside the allowed range [1, 2^62]", w, *v));
+    target = std::uint64_t(*v);
+  }};
+}
+
+// An integer in [lo, hi], or the string "auto" (stored as 0).
+Field integer_or_auto(int& target, int lo, int hi) {
+  return {[&target, lo, hi](const toml::node& n, const std::string& w) {
+    if (n.is_string()) {
+      if (*n.value<std::string>() != "auto")
+        throw InputError(w + " must be \"auto\" or an integer in [" + std::to_string(lo) + ", " +
+                         std::to_string(hi) + "]");
+      target = 0;
+      return;
+    }
+    integer(target, lo, hi).read(n, w);
+  }};
+}
+
 Field text(std::string& target, bool required = false) {
   return {[&target](const toml::node& n, const std::string& w) {
             const auto v = n.value<std::string>();
@@ -130,9 +155,10 @@ calibrate::Rock read_rock(const std::string& path) {
              false);
   read_table(root, path, "calibration",
              {{"tolerance", number(r.tolerance, "[]", 1e-4, 0.5)},
-              {"realisations", integer(r.realisations, 1, 100)},
+              {"realisations", integer_or_auto(r.realisations, 1, 100)},
               {"budget_runs", integer(r.budget_runs, 2, 100000)},
-              {"budget_minutes", number(r.budget_minutes, "(]", 0, 1e5)}},
+              {"budget_minutes", number(r.budget_minutes, "(]", 0, 1e5)},
+              {"first_seed", seed(r.first_seed)}},
              false);
   return r;
 }

@@ -41,8 +41,9 @@ gtest_discover_tests(calibrate_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900
 
 # Studies under mpirun with several ranks on this machine (needs Open MPI: scripts/setup.sh).
 if(ROCKCAL_HAVE_MPI)
+  find_package(nlohmann_json REQUIRED)
   add_executable(mpi_tests mpi_test.cpp)
-  target_link_libraries(mpi_tests PRIVATE rockcal_db GTest::gtest_main)
+  target_link_libraries(mpi_tests PRIVATE rockcal_db nlohmann_json::nlohmann_json GTest::gtest_main)
   add_dependencies(mpi_tests rockcal)
   target_compile_definitions(mpi_tests PRIVATE ROCKCAL_EXE="$<TARGET_FILE:rockcal>"
                              MPIEXEC="${MPIEXEC_EXECUTABLE}")

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "rockcal/calibrate/run_cache.hpp"
@@ -18,7 +19,7 @@ Rock tiny_rock() {
   Rock r;
   r.name = "synthetic";
   r.width_over_d = 8;
-  r.realisations = 2;
+  r.realisations = 2;  // minimum batch: 2 UCS + 6 tension tests
   r.tolerance = 0.03;
   r.budget_runs = 40;
   r.budget_minutes = 10;
@@ -26,11 +27,12 @@ Rock tiny_rock() {
   return r;
 }
 
-// The mean UCS, TS, E, nu the solver gives for `micro` on the rock's calibration seeds.
-regress::MacroProperties solver_target(const Rock& rock, const regress::MicroParameters& micro) {
+// The mean UCS, TS, E, nu the solver gives for `micro` on `count` seeds from `first`.
+regress::MacroProperties solver_mean(const Rock& rock, const regress::MicroParameters& micro,
+                                     std::uint64_t first, int count) {
   std::vector<Scene> scenes;
-  for (int s = 1; s <= rock.realisations; ++s)
-    scenes.push_back(rock_scene(Scene{}, rock, micro, std::uint64_t(s)));
+  for (int s = 0; s < count; ++s)
+    scenes.push_back(rock_scene(Scene{}, rock, micro, first + std::uint64_t(s)));
   const auto done = run_batch(scenes, "", 2, "target", true);
   regress::MacroProperties m;
   for (const SceneRuns& sr : done) {
@@ -42,10 +44,19 @@ regress::MacroProperties solver_target(const Rock& rock, const regress::MicroPar
   return m;
 }
 
-TEST(Calibration, ConvergesOnATargetTheSolverMade) {
+std::array<double, 4> as_array(const regress::MacroProperties& m) {
+  return {m.ucs_MPa, m.ts_MPa, m.E_GPa, m.nu};
+}
+
+TEST(Calibration, IntervalHoldsThePopulationMeanOfSpecimensItNeverRan) {
+  // A synthetic rock: the solver's own mean on seeds 7001-7012 (never run by the calibration,
+  // whose batches count up from 1). After the calibration, the accepted micro-parameters on 20
+  // more seeds (8001-8020) give the population mean its 95 % interval must hold.
   Rock rock = tiny_rock();
+  rock.tolerance = 0.1;
+  rock.budget_runs = 400;
   const regress::MicroParameters truth{3.0, 30.0, 10.0, 40.0};
-  rock.target = solver_target(rock, truth);
+  rock.target = solver_mean(rock, truth, 7001, 12);
   CalibrationRequest req;
   req.rock = rock;
   req.relations = regress::paper_relations();
@@ -56,35 +67,30 @@ TEST(Calibration, ConvergesOnATargetTheSolverMade) {
   req.store_path = db;
   const CalibrationReport rep = calibrate_rock(req);
   ASSERT_EQ(rep.status, "calibrated") << rep.message;
-  for (int k = 0; k < 4; ++k)
-    EXPECT_LE(std::fabs(rep.verification.properties[k].relative_error), rock.tolerance)
-        << kPropertyNames[k];
-  EXPECT_LE(rep.runs, rock.budget_runs);
-  EXPECT_GE(rep.history.size(), 1u);
-  // The proposal's spread: one corrected proposal per realisation. The realisations differ, so
-  // they spread; the accepted proposal met the mean, so it lies between them (within a 10 % slack:
-  // the four parameters are inverted together).
-  ASSERT_EQ(rep.per_realisation.size(), std::size_t(rock.realisations));
-  const auto param = [](const regress::MicroParameters& m, int k) {
-    return k == 0 ? m.k_star : k == 1 ? m.E_star_GPa : k == 2 ? m.t_MPa : m.c_MPa;
-  };
+  ASSERT_GE(rep.history.size(), 2u);  // a fresh batch checked the estimate
+  EXPECT_TRUE(rep.held_out_agrees);
+  // Fresh seeds at every batch, none used twice.
+  std::vector<std::uint64_t> seeds;
+  for (const auto& it : rep.history)
+    seeds.insert(seeds.end(), it.verification.seeds.begin(), it.verification.seeds.end());
+  std::sort(seeds.begin(), seeds.end());
+  EXPECT_EQ(std::adjacent_find(seeds.begin(), seeds.end()), seeds.end());
+  const auto fresh = as_array(solver_mean(rock, rep.verification.micro, 8001, 20));
   for (int k = 0; k < 4; ++k) {
-    double lo = INFINITY, hi = -INFINITY;
-    for (const auto& m : rep.per_realisation)
-      lo = std::min(lo, param(m, k)), hi = std::max(hi, param(m, k));
-    const double accepted = param(rep.verification.micro, k);
-    EXPECT_GT(rep.micro_cov[k], 0.0) << k;
-    EXPECT_GE(accepted, 0.9 * lo) << k;
-    EXPECT_LE(accepted, 1.1 * hi) << k;
+    const PopulationEstimate& e = rep.population.estimate[k];
+    EXPECT_GE(fresh[k], e.ci_low) << kPropertyNames[k];
+    EXPECT_LE(fresh[k], e.ci_high) << kPropertyNames[k];
+    // The estimate pools every specimen of its test, and the interval is inside the tolerance.
+    EXPECT_EQ(e.specimens, k == 1 ? rep.tension_tests : rep.ucs_tests) << kPropertyNames[k];
+    EXPECT_TRUE(rep.population.pinned[k]) << kPropertyNames[k];
   }
   {
-    // Every run is in the store and in the calibration's study; the held-out seeds are fresh.
+    // Every run is in the store and in the calibration's study.
     db::RunStore store(db);
     const auto study = store.find_study(rep.study);
     ASSERT_TRUE(study.has_value());
     EXPECT_EQ(long(store.study_runs(*study).size()), store.run_count());
-    for (auto s : rep.held_out.seeds)
-      for (auto v : rep.verification.seeds) EXPECT_NE(s, v);
+    EXPECT_EQ(store.run_count(), long(rep.runs));
     // The same request again reuses every run: same answer, nothing recomputed.
     const long runs = store.run_count();
     const CalibrationReport again = calibrate_rock(req);
@@ -93,56 +99,83 @@ TEST(Calibration, ConvergesOnATargetTheSolverMade) {
   }  // the store closes before store_file removes its files
 }
 
-TEST(Calibration, SecantStepLandsWhereTheRatioStepOscillates) {
-  // A DEM twice as sensitive as the relations: measured = T + 2 (predicted - 0.99 T). The ratio
-  // step from (T, 1.02 T) goes to 0.980 T, measures -1.9 %, and the next ratio step overshoots to
-  // +1.9 %; the secant through both lands on 0.99 T, where the measured value is the target.
-  const std::array<double, 4> target{100, 10, 50, 0.2};
-  const auto dem = [&](double u, int k) { return target[k] + 2 * (u - 0.99 * target[k]); };
-  CorrectionPoint first{target, {}};
-  for (int k = 0; k < 4; ++k) first.measured[k] = dem(first.predicted[k], k);
-  const auto step1 = corrected_targets(target, first, std::nullopt, 0.02);
-  CorrectionPoint second{step1, {}};
-  for (int k = 0; k < 4; ++k) {
-    EXPECT_NEAR(step1[k], target[k] / 1.02, 1e-12);  // the ratio step
-    second.measured[k] = dem(step1[k], k);
-    EXPECT_NEAR(second.measured[k] / target[k] - 1, -0.0192, 1e-3);
-  }
-  const auto ratio_only = corrected_targets(target, second, std::nullopt, 0.02);
-  const auto secant = corrected_targets(target, second, first, 0.02);
-  for (int k = 0; k < 4; ++k) {
-    EXPECT_GT(std::fabs(dem(ratio_only[k], k) / target[k] - 1), 0.018);  // oscillates
-    EXPECT_NEAR(secant[k], 0.99 * target[k], 1e-9 * target[k]);
-    EXPECT_NEAR(dem(secant[k], k), target[k], 1e-9 * target[k]);
-  }
-  // A move the seeds cannot resolve (below a quarter of the tolerance) keeps the ratio step.
-  CorrectionPoint flat = second;
-  for (int k = 0; k < 4; ++k) flat.measured[k] = first.measured[k] * (1 - 0.001);
-  const auto kept = corrected_targets(target, flat, first, 0.02);
-  for (int k = 0; k < 4; ++k)
-    EXPECT_NEAR(kept[k], target[k] * flat.predicted[k] / flat.measured[k], 1e-12 * target[k]);
+TEST(Calibration, ABudgetThatCannotPinAPropertyDownSaysSo) {
+  // One batch of 2 UCS tests on w/d 10 specimens (UCS scatters ~15 %): the estimates fall inside
+  // a 50 % tolerance, the UCS interval (t quantile 12.7 for one degree of freedom) does not.
+  Rock rock = tiny_rock();
+  rock.tolerance = 0.5;
+  rock.width_over_d = 10;
+  rock.budget_runs = 8;  // one batch: 2 UCS + 6 tension tests
+  rock.target = solver_mean(rock, {3.0, 30.0, 10.0, 40.0}, 7001, 6);
+  CalibrationRequest req;
+  req.rock = rock;
+  req.relations = regress::paper_relations();
+  req.workers = 2;
+  req.progress = false;
+  const CalibrationReport rep = calibrate_rock(req);
+  EXPECT_EQ(rep.status, "not_pinned_down") << rep.message;
+  EXPECT_EQ(rep.history.size(), 1u);
+  EXPECT_EQ(rep.runs, 8);
+  EXPECT_TRUE(rep.population.within);
+  EXPECT_FALSE(rep.population.pinned[0]);
+  // The message names the property and the interval it reached.
+  EXPECT_NE(rep.message.find("UCS estimate"), std::string::npos) << rep.message;
+  EXPECT_NE(rep.message.find("95 % interval"), std::string::npos) << rep.message;
 }
 
-TEST(Calibration, SettledPropertiesKeepTheirAimAndOnlyTheMissIsCorrected) {
-  // UCS misses by +2.6 %; nu (-0.8 %), E and TS are within half the 2 % tolerance: they keep the
-  // targets the proposal was inverted for, so the inversion moves c alone.
-  const std::array<double, 4> aimed{40.0, 2.8, 12.5, 0.30}, corrected{39.0, 2.79, 12.49, 0.302};
-  const std::array<double, 4> error{0.026, 0.001, 0.002, -0.008};
-  const auto next = hold_settled(corrected, aimed, error, 0.02);
-  EXPECT_DOUBLE_EQ(next[0], 39.0);
-  for (int k = 1; k < 4; ++k) EXPECT_DOUBLE_EQ(next[k], aimed[k]);
-  // Between half the tolerance and the tolerance a property is still corrected.
-  EXPECT_DOUBLE_EQ(hold_settled(corrected, aimed, {0.026, 0.001, 0.002, -0.015}, 0.02)[3], 0.302);
-  // With the relations, holding nu, E and TS keeps k*, E* and t where they were.
-  const regress::Relations rel = regress::paper_relations();
-  const regress::MacroProperties held{next[0], next[1], next[2], next[3]};
-  const regress::MacroProperties before{aimed[0], aimed[1], aimed[2], aimed[3]};
-  const auto a = regress::invert_nlopt(rel, before, 35.0).micro;
-  const auto b = regress::invert_nlopt(rel, held, 35.0).micro;
-  EXPECT_NEAR(b.k_star / a.k_star, 1.0, 1e-6);
-  EXPECT_NEAR(b.E_star_GPa / a.E_star_GPa, 1.0, 1e-6);
-  EXPECT_NEAR(b.t_MPa / a.t_MPa, 1.0, 1e-6);
-  EXPECT_LT(b.c_MPa / a.c_MPa, 0.99);  // the UCS correction moved c
+TEST(Calibration, TheCorrectionLandsWhereTheDemIsTwiceAsSensitive) {
+  // A DEM twice as sensitive as the relations: measured = T + 2 (predicted - 0.99 T), with
+  // +-0.2 % specimen scatter. Specimens at two proposals (predicted T and 0.9 T) give the local
+  // model's slope (about 2), and the correction from the second lands within 0.3 % of 0.99 T,
+  // where the DEM meets the target; the ratio step (slope 1) would overshoot.
+  const std::array<double, 4> target{100, 10, 50, 0.2};
+  const double scatter[] = {-0.002, 0.0, 0.002};
+  std::array<PopulationEstimate, 4> estimate;
+  std::array<double, 4> now{};
+  for (int k = 0; k < 4; ++k) {
+    const auto dem = [&](double u) { return target[k] + 2 * (u - 0.99 * target[k]); };
+    std::vector<Observation> obs;
+    for (double u : {target[k], 0.9 * target[k]})
+      for (double e : scatter) obs.push_back({u, dem(u) * (1 + e)});
+    now[k] = 0.9 * target[k];
+    estimate[k] = pooled_estimate(obs, now[k]);
+    EXPECT_NEAR(estimate[k].slope, 2.07, 0.1) << k;  // log(1.02 / 0.82) / log(1 / 0.9)
+    // (The log-linear model carries a linear DEM with a curvature error of ~0.4 % over 10 %.)
+    EXPECT_NEAR(estimate[k].mean / dem(now[k]), 1.0, 5e-3) << k;
+  }
+  const auto next = corrected_targets(target, now, estimate, target, 0.02);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(next[k] / (0.99 * target[k]), 1.0, 3e-3) << k;
+  // A property within half the tolerance keeps the target its proposal was aimed at.
+  std::array<PopulationEstimate, 4> settled = estimate;
+  settled[3].mean = target[3] * 1.008;
+  const std::array<double, 4> aimed{1, 2, 3, 4};
+  EXPECT_DOUBLE_EQ(corrected_targets(target, now, settled, aimed, 0.02)[3], 4.0);
+}
+
+TEST(Calibration, PooledEstimateAtOneProposalIsTheStudentTMean) {
+  const std::vector<Observation> obs{{5.0, 9.0}, {5.0, 10.0}, {5.0, 11.0}};
+  const PopulationEstimate e = pooled_estimate(obs, 5.0);
+  EXPECT_DOUBLE_EQ(e.mean, 10.0);
+  EXPECT_NEAR(e.sd, 1.0, 1e-12);
+  EXPECT_NEAR(e.ci_high - e.mean, 4.303 / std::sqrt(3.0), 1e-9);
+  EXPECT_EQ(e.specimens, 3);
+  // At another proposal, the same specimens carried by the ratio model (slope prior 1) and a
+  // wider interval (the slope's uncertainty).
+  const PopulationEstimate moved = pooled_estimate(obs, 5.5);
+  EXPECT_NEAR(moved.mean, 11.0, 1e-9);
+  EXPECT_GT(moved.ci_high - moved.mean, 1.1 * (e.ci_high - e.mean));
+  // Specimens needed for a +-2 % interval at 10 % scatter: (t 0.1 / 0.02)^2, about 98.
+  const int n = specimens_needed(0.10, 0.02, 2);
+  EXPECT_GE(n, 97);
+  EXPECT_LE(n, 100);
+  // The plan asks for more of the test whose property is not pinned down.
+  PopulationReport r;
+  r.estimate[1].mean = 10, r.estimate[1].sd = 1.0;  // TS: 10 % scatter, on target
+  for (int k : {0, 2, 3}) r.pinned[k] = true;
+  const BatchPlan plan = plan_batch(r, {10, 12, 10, 10}, false, 0.02, {2, 6});
+  EXPECT_EQ(plan.ucs, 2);
+  EXPECT_GE(plan.tension, 80);
+  EXPECT_EQ(plan_batch(r, {10, 12, 10, 10}, true, 0.02, {2, 6}).tension, 6);
 }
 
 TEST(Calibration, UnreachableTargetStopsBeforeAnyRun) {
@@ -159,11 +192,11 @@ TEST(Calibration, UnreachableTargetStopsBeforeAnyRun) {
   EXPECT_FALSE(rep.message.empty());
 }
 
-TEST(Calibration, BudgetThatAllowsOneIterationReportsTheMiss) {
+TEST(Calibration, AnEstimateOffTheTargetIsNotMet) {
   Rock rock = tiny_rock();
   rock.target = {60.0, 5.0, 20.0, 0.2};
-  rock.tolerance = 1e-4;  // unreachable precision with two realisations
-  rock.budget_runs = 8;   // one verification (4 runs) + the held-out check (4 runs)
+  rock.tolerance = 1e-4;  // unreachable precision
+  rock.budget_runs = 8;   // one batch
   CalibrationRequest req;
   req.rock = rock;
   req.relations = regress::paper_relations();
@@ -173,7 +206,8 @@ TEST(Calibration, BudgetThatAllowsOneIterationReportsTheMiss) {
   EXPECT_EQ(rep.status, "tolerance_not_met");
   EXPECT_EQ(rep.history.size(), 1u);
   EXPECT_EQ(rep.runs, 8);
-  EXPECT_NE(rep.message.find("missed by"), std::string::npos) << rep.message;
+  EXPECT_NE(rep.message.find("missed"), std::string::npos) << rep.message;
+  EXPECT_FALSE(rep.held_out_prediction.has_value());  // one batch: nothing was predicted
 }
 
 TEST(Calibration, PropertyStatsUseStudentT) {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -142,6 +143,47 @@ TEST(Mpi, ThreeRanksResumeAStudyAndComputeOnlyWhatIsMissing) {
   if (!HasFailure()) fs::remove_all(dir);
 }
 
+// The calibration's report without what depends on the clock.
+nlohmann::json without_times(nlohmann::json j) {
+  j.erase("wall_seconds");
+  j.erase("study");
+  for (auto& h : j["history"]) {
+    h.erase("cumulative_wall_seconds");
+    h.erase("batch_wall_seconds");
+  }
+  return j;
+}
+
+TEST(Mpi, ACalibrationPoolsTheSameSpecimensUnderMpiAsOnTheWorkerPool) {
+  // Tiny specimens and a run budget (not a time budget, which would differ between the two): the
+  // loop's decisions (batches, corrections, estimates, status) are the same under two and three
+  // ranks as on the worker pool, to the bit.
+  const fs::path dir = fresh_dir("calibrate");
+  {
+    std::ofstream rock(dir / "tiny.toml");
+    rock << "[rock]\nname = \"tiny\"\n[target]\nucs_MPa = 30.0\nts_MPa = 4.0\nE_GPa = 15.0\n"
+            "nu = 0.22\n[structure]\nwidth_over_d = 6.0\n[calibration]\ntolerance = 0.2\n"
+            "realisations = 2\nbudget_runs = 40\nbudget_minutes = 60.0\n";
+  }
+  const std::string cmd = " calibrate --rock tiny.toml --json --no-progress --threads 2";
+  const Outcome pool = run(dir, std::string(ROCKCAL_EXE) + cmd + " --db pool.db --out pool_out");
+  ASSERT_NE(pool.code, 3) << pool.said;
+  const auto report = [&](const char* folder) {
+    return nlohmann::json::parse(slurp(dir / folder / "calibration.json"));
+  };
+  const nlohmann::json expected = without_times(report("pool_out"));
+  ASSERT_GE(expected["history"].size(), 2u) << pool.said;  // several batches were pooled
+  for (int ranks : {2, 3}) {
+    const std::string out = "mpi" + std::to_string(ranks);
+    const Outcome mpi = run(dir, mpirun(ranks) + cmd + " --db " + out + ".db --out " + out);
+    EXPECT_EQ(mpi.code, pool.code) << mpi.said;
+    EXPECT_EQ(without_times(report(out.c_str())), expected) << ranks << " ranks";
+    rockcal::db::RunStore store((dir / (out + ".db")).string());
+    EXPECT_EQ(store.run_count(), expected["runs"].get<long>());  // every run stored once
+  }
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
 TEST(Mpi, ARefusalOnRankZeroStopsEveryRankWithExitThree) {
   // The store is refused on rank 0 alone (only it opens the file): the waiting ranks must be let
   // go, not left hanging, and the reason printed once.
@@ -161,7 +203,8 @@ TEST(Mpi, ARefusalOnRankZeroStopsEveryRankWithExitThree) {
   EXPECT_NE(bad.said.find("--wd"), std::string::npos) << bad.said;
   const Outcome other = run(dir, mpirun(2) + " run --out o");
   EXPECT_EQ(other.code, 3) << other.said;
-  EXPECT_NE(other.said.find("only `rockcal sweep ...` and `rockcal study ...` run under mpirun"),
+  EXPECT_NE(other.said.find("only `rockcal sweep ...`, `rockcal study ...` and `rockcal calibrate "
+                            "...` run under mpirun"),
             std::string::npos)
       << other.said;
   EXPECT_FALSE(fs::exists(dir / "o" / "design_runs.csv"));

@@ -179,6 +179,8 @@ const Refusal kCases[] = {
   {"calibrate_rock_wrong_type", "calibrate --rock {in} --out {out}", "target.E_GPa must be a number", ROCK_HEAD "ucs_MPa = 100.0\nts_MPa = 10.0\nE_GPa = \"30\"\nnu = 0.25\n"},
   {"calibrate_rock_brazilian", "calibrate --rock {in} --out {out}", "direct tension", ROCK_HEAD ROCK_TARGETS "ts_test = \"brazilian\"\n"},
   {"calibrate_rock_realisations", "calibrate --rock {in} --out {out}", "calibration.realisations = 0", ROCK_HEAD ROCK_TARGETS "[calibration]\nrealisations = 0\n"},
+  {"calibrate_rock_realisations_word", "calibrate --rock {in} --out {out}", "calibration.realisations must be \"auto\" or an integer in [1, 100]", ROCK_HEAD ROCK_TARGETS "[calibration]\nrealisations = \"many\"\n"},
+  {"calibrate_rock_first_seed", "calibrate --rock {in} --out {out}", "calibration.first_seed = 0 is outside the allowed range [1, 2^62]", ROCK_HEAD ROCK_TARGETS "[calibration]\nfirst_seed = 0\n"},
   {"calibrate_rock_structure", "calibrate --rock {in} --out {out}", "structure.width_over_d = 1", ROCK_HEAD ROCK_TARGETS "[structure]\nwidth_over_d = 1.0\n"},
   {"calibrate_rock_phi_b", "calibrate --rock {in} --out {out}", "fixed.phi_b_deg = 90", ROCK_HEAD ROCK_TARGETS "[fixed]\nphi_b_deg = 90.0\n"},
   {"calibrate_tol_nan", "calibrate --rock {in} --tol nan --out {out}", "--tol", kRock},

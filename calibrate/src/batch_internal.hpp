@@ -51,13 +51,21 @@ struct BatchJob {
   int kind;            // index into kBatchKinds
   bool alone = false;  // waits for the other jobs, then takes every core
 };
-inline std::vector<BatchJob> batch_jobs(std::size_t scenes, int workers = 1) {
+inline std::vector<BatchJob> batch_jobs(std::size_t scenes, int workers = 1,
+                                        const std::vector<BatchTests>& tests = {}) {
+  const auto has = [&](std::size_t j, int kind) {
+    return tests.empty() || (kind == 0 ? tests[j].ucs : tests[j].tension);
+  };
+  std::vector<std::size_t> ucs;
+  for (std::size_t j = 0; j < scenes; ++j)
+    if (has(j, 0)) ucs.push_back(j);
   const std::size_t w = std::size_t(std::max(1, workers));
-  const std::size_t alone_from = w > 1 ? scenes - scenes % w : scenes;
+  const std::size_t alone_from = w > 1 ? ucs.size() - ucs.size() % w : ucs.size();
   std::vector<BatchJob> jobs;
-  for (std::size_t j = 0; j < alone_from; ++j) jobs.push_back({j, 0, false});
-  for (std::size_t j = 0; j < scenes; ++j) jobs.push_back({j, 1, false});
-  for (std::size_t j = alone_from; j < scenes; ++j) jobs.push_back({j, 0, true});
+  for (std::size_t u = 0; u < alone_from; ++u) jobs.push_back({ucs[u], 0, false});
+  for (std::size_t j = 0; j < scenes; ++j)
+    if (has(j, 1)) jobs.push_back({j, 1, false});
+  for (std::size_t u = alone_from; u < ucs.size(); ++u) jobs.push_back({ucs[u], 0, true});
   return jobs;
 }
 
@@ -66,6 +74,7 @@ inline std::vector<BatchJob> batch_jobs(std::size_t scenes, int workers = 1) {
 std::vector<SceneRuns> run_batch_distributed(const std::vector<Scene>& scenes,
                                              const std::string& store_path,
                                              const std::string& label, bool quiet,
-                                             const std::string& study);
+                                             const std::string& study,
+                                             const std::vector<BatchTests>& tests);
 
 }  // namespace rockcal::calibrate::detail

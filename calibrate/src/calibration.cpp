@@ -11,20 +11,12 @@
 #include <numbers>
 #include <optional>
 
+#include "rockcal/calibrate/cluster.hpp"
 #include "rockcal/calibrate/run_cache.hpp"
 #include "rockcal/db/run_store.hpp"
 
 namespace rockcal::calibrate {
 namespace {
-
-// Two-sided 95 % Student t quantiles for 1..30 degrees of freedom; 1.96 beyond.
-double student_t95(int dof) {
-  static const double t[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-                             2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
-                             2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
-  if (dof < 1) return std::numeric_limits<double>::infinity();
-  return dof <= 30 ? t[dof - 1] : 1.96;
-}
 
 std::array<double, 4> as_array(const regress::MacroProperties& m) {
   return {m.ucs_MPa, m.ts_MPa, m.E_GPa, m.nu};
@@ -42,32 +34,51 @@ std::string utc_stamp() {
   return buf;
 }
 
-// Runs the UCS and tension tests of `micro` on the given seeds and summarises them.
-Verification verify(const CalibrationRequest& req, const regress::MicroParameters& micro,
-                    const std::vector<std::uint64_t>& seeds, const std::string& study,
-                    const std::string& label) {
+// Runs `plan.ucs` UCS tests and `plan.tension` tension tests of `micro` on fresh seeds from
+// `first_seed` (the UCS tests on the first seeds, sharing their specimens with the tension tests)
+// and summarises them; `observations` gets every measured value with the relations' prediction.
+Verification run_batch_at(const CalibrationRequest& req, const regress::MicroParameters& micro,
+                          const BatchPlan& plan, std::uint64_t first_seed,
+                          const std::array<double, 4>& predicted, const std::string& study,
+                          const std::string& label,
+                          std::array<std::vector<Observation>, 4>& observations) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int n = std::max(plan.ucs, plan.tension);
   std::vector<Scene> scenes;
-  for (std::uint64_t seed : seeds) scenes.push_back(rock_scene(req.base, req.rock, micro, seed));
-  const std::vector<SceneRuns> done =
-      run_batch(scenes, req.store_path, req.workers, label, !req.progress, study);
+  std::vector<BatchTests> tests;
   Verification v;
   v.micro = micro;
-  v.seeds = seeds;
+  v.ucs_tests = plan.ucs;
+  v.tension_tests = plan.tension;
+  for (int j = 0; j < n; ++j) {
+    const std::uint64_t seed = first_seed + std::uint64_t(j);
+    v.seeds.push_back(seed);
+    scenes.push_back(rock_scene(req.base, req.rock, micro, seed));
+    tests.push_back({j < plan.ucs, j < plan.tension});
+  }
+  const std::vector<SceneRuns> done =
+      run_batch(scenes, req.store_path, req.workers, label, !req.progress, study, tests);
   std::array<std::vector<double>, 4> values;
   std::string failures;
+  double seconds[2] = {0, 0};
+  int timed[2] = {0, 0};
   for (std::size_t j = 0; j < done.size(); ++j) {
     for (const LabRun& run : done[j].runs) {
+      const bool ucs = run.kind == solver::LabTestKind::kUniaxialCompression;
       if (!is_lab_value(run.record.status)) {
-        failures += fmt::format("{}seed {} {}: {} ({})", failures.empty() ? "" : "; ", seeds[j],
+        failures += fmt::format("{}seed {} {}: {} ({})", failures.empty() ? "" : "; ", v.seeds[j],
                                 kind_name(run.kind), run.record.status, run.record.message);
         continue;
       }
-      if (run.kind == solver::LabTestKind::kUniaxialCompression) {
-        values[0].push_back(stored_value(run.record, "UCS_MPa").value_or(NAN));
-        values[2].push_back(stored_value(run.record, "E_GPa").value_or(NAN));
-        values[3].push_back(stored_value(run.record, "nu").value_or(NAN));
-      } else {
-        values[1].push_back(stored_value(run.record, "TS_MPa").value_or(NAN));
+      seconds[ucs ? 0 : 1] += run.record.wall_seconds;
+      ++timed[ucs ? 0 : 1];
+      const std::array<const char*, 4> names = {"UCS_MPa", "TS_MPa", "E_GPa", "nu"};
+      for (int k = 0; k < 4; ++k) {
+        if ((k == 1) == ucs) continue;  // TS from the tension test, the rest from UCS
+        const std::optional<double> value = stored_value(run.record, names[k]);
+        if (!value || !std::isfinite(*value) || !(*value > 0.0)) continue;
+        values[k].push_back(*value);
+        observations[k].push_back({predicted[k], *value});
       }
     }
   }
@@ -79,7 +90,53 @@ Verification verify(const CalibrationRequest& req, const regress::MicroParameter
     v.largest_error = std::max(v.largest_error, std::fabs(v.properties[k].relative_error));
   }
   if (!v.complete) v.largest_error = std::numeric_limits<double>::infinity();
+  if (timed[0] > 0) v.ucs_run_seconds = seconds[0] / timed[0];
+  if (timed[1] > 0) v.tension_run_seconds = seconds[1] / timed[1];
+  v.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return v;
+}
+
+PopulationReport population_at(const std::array<std::vector<Observation>, 4>& observations,
+                               const std::array<double, 4>& predicted,
+                               const std::array<double, 4>& target, double tolerance) {
+  PopulationReport r;
+  r.target = target;
+  r.within = r.all_pinned = true;
+  for (int k = 0; k < 4; ++k) {
+    const PopulationEstimate& e = r.estimate[k] = pooled_estimate(observations[k], predicted[k]);
+    r.relative_error[k] = (e.mean - target[k]) / target[k];
+    r.pinned[k] = e.specimens >= 2 && e.ci_low >= target[k] * (1 - tolerance) &&
+                  e.ci_high <= target[k] * (1 + tolerance);
+    const double err = std::isfinite(r.relative_error[k]) ? std::fabs(r.relative_error[k])
+                                                          : std::numeric_limits<double>::infinity();
+    r.largest_error = std::max(r.largest_error, err);
+    r.within = r.within && err <= tolerance;
+    r.all_pinned = r.all_pinned && r.pinned[k];
+  }
+  return r;
+}
+
+// The batch's mean of each property against what the earlier specimens predicted at its
+// proposal. They agree when the difference is inside the interval of a difference of two
+// independent means: the prediction's standard error and the batch's, its scatter taken from the
+// pooled estimate (more specimens than the batch alone). The four properties are checked together
+// at 95 %: each at 98.75 % (Bonferroni), or a sound estimate would fail one of four checks one
+// time in five.
+std::array<bool, 4> check_against(const PopulationReport& prediction, const Verification& batch,
+                                  const PopulationReport& pooled) {
+  std::array<bool, 4> agrees{};
+  for (int k = 0; k < 4; ++k) {
+    const PopulationEstimate& p = prediction.estimate[k];
+    const PropertyStats& b = batch.properties[k];
+    if (b.specimens == 0 || !std::isfinite(p.mean)) continue;
+    const double sd = pooled.estimate[k].sd;
+    const double se =
+        std::sqrt(p.standard_error * p.standard_error + sd * sd / double(b.specimens));
+    const int dof = std::max(1, pooled.estimate[k].specimens - 1);
+    const double quantile = student_t95(dof) * (2.498 / 1.960);  // two-sided 98.75 %
+    agrees[k] = std::fabs(b.mean - p.mean) <= quantile * se;
+  }
+  return agrees;
 }
 
 }  // namespace
@@ -108,39 +165,16 @@ Scene rock_scene(const Scene& base, const Rock& rock, const regress::MicroParame
 }
 
 std::array<double, 4> corrected_targets(const std::array<double, 4>& target,
-                                        const CorrectionPoint& now,
-                                        const std::optional<CorrectionPoint>& before,
-                                        double tolerance) {
-  std::array<double, 4> next{};
+                                        const std::array<double, 4>& predicted_now,
+                                        const std::array<PopulationEstimate, 4>& estimate,
+                                        const std::array<double, 4>& aimed, double tolerance) {
+  std::array<double, 4> next = aimed;
   for (int k = 0; k < 4; ++k) {
-    const double u = now.predicted[k], m = now.measured[k];
-    next[k] = target[k] * u / m;  // the ratio step
-    if (!before) continue;
-    const double du = u - before->predicted[k], dm = m - before->measured[k];
-    // A secant needs a move it can see: the proposal changed and the measured mean moved by more
-    // than a quarter of the tolerance (common seeds keep the packing noise below that).
-    if (!(std::fabs(du) > 1e-3 * std::fabs(u) && std::fabs(dm) > 0.25 * tolerance * target[k] &&
-          dm / du > 0))
-      continue;
-    const double ratio_move = next[k] - u;
-    double move = (target[k] - m) * du / dm;
-    if (ratio_move != 0 && move / ratio_move > 0)
-      move = std::copysign(
-          std::clamp(std::fabs(move), 0.2 * std::fabs(ratio_move), 2.0 * std::fabs(ratio_move)),
-          ratio_move);
-    else
-      move = ratio_move;
-    next[k] = u + move;
+    const PopulationEstimate& e = estimate[k];
+    if (!(e.mean > 0.0) || std::fabs(e.mean / target[k] - 1) <= 0.5 * tolerance) continue;
+    const double b = std::clamp(e.slope, 0.5, 2.5);
+    next[k] = predicted_now[k] * std::pow(target[k] / e.mean, 1.0 / b);
   }
-  return next;
-}
-
-std::array<double, 4> hold_settled(const std::array<double, 4>& corrected,
-                                   const std::array<double, 4>& aimed,
-                                   const std::array<double, 4>& relative_error, double tolerance) {
-  std::array<double, 4> next = corrected;
-  for (int k = 0; k < 4; ++k)
-    if (std::fabs(relative_error[k]) <= 0.5 * tolerance) next[k] = aimed[k];
   return next;
 }
 
@@ -161,10 +195,35 @@ PropertyStats property_stats(double target, const std::vector<double>& values) {
   const double sd = n > 1 ? std::sqrt(ss / double(n - 1)) : 0.0;
   p.cov = sd / std::fabs(p.mean);
   p.relative_error = (p.mean - target) / target;
+  p.specimens = int(n);
   const double half = n > 1 ? student_t95(int(n) - 1) * sd / std::sqrt(double(n)) : 0.0;
   p.ci_low = p.mean - half;
   p.ci_high = p.mean + half;
   return p;
+}
+
+BatchPlan minimum_batch(const Rock& rock, int workers) {
+  const int ucs = rock.realisations > 0 ? rock.realisations : std::max(2, workers);
+  return {ucs, 3 * ucs};
+}
+
+BatchPlan plan_batch(const PopulationReport& now, const std::array<int, 4>& specimens,
+                     bool correcting, double tolerance, const BatchPlan& minimum) {
+  if (correcting) return minimum;
+  BatchPlan plan = minimum;
+  for (int k = 0; k < 4; ++k) {
+    if (now.pinned[k]) continue;
+    // What is left of the band once the estimate's own offset is taken out (at least a quarter
+    // of it: an estimate near the edge is not chased to an interval of zero width).
+    const double half = std::max(tolerance - std::fabs(now.relative_error[k]), 0.25 * tolerance);
+    const int needed = specimens_needed(now.estimate[k].cov(), half, 2);
+    const int more = std::max(0, needed - specimens[k]);
+    if (k == 1)
+      plan.tension = std::max(plan.tension, more);
+    else
+      plan.ucs = std::max(plan.ucs, more);
+  }
+  return plan;
 }
 
 Reachability check_envelope(const Rock& rock, const Envelope& e) {
@@ -193,9 +252,13 @@ Reachability check_envelope(const Rock& rock, const Envelope& e) {
 }
 
 CalibrationReport calibrate_rock(const CalibrationRequest& req) {
+  Cluster& cluster = Cluster::get();
   const auto start = std::chrono::steady_clock::now();
+  // Rank 0's clock on every rank (collective: every rank reaches the same calls), so that time
+  // decisions are taken alike under MPI.
   auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return cluster.agree(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   };
   const Rock& rock = req.rock;
   CalibrationReport rep;
@@ -212,126 +275,193 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
   std::string study;
   if (!req.store_path.empty()) {
     study = "calibrate/" + rock.name + "/" + utc_stamp();
-    db::RunStore store(req.store_path);
-    nlohmann::json spec{
-        {"rock", rock.name}, {"tolerance", rock.tolerance}, {"realisations", rock.realisations}};
-    store.create_study(study, spec.dump());
+    if (cluster.coordinator()) {
+      db::RunStore store(req.store_path);
+      nlohmann::json spec{
+          {"rock", rock.name}, {"tolerance", rock.tolerance}, {"realisations", rock.realisations}};
+      store.create_study(study, spec.dump());
+    }
     rep.study = study;
   }
-  std::vector<std::uint64_t> seeds, fresh;
-  for (int r = 0; r < rock.realisations; ++r) {
-    seeds.push_back(std::uint64_t(r + 1));
-    fresh.push_back(std::uint64_t(1001 + r));  // never used by the iterations
-  }
-  const int runs_per_verification = 2 * rock.realisations;
+  const BatchPlan minimum = minimum_batch(rock, req.workers);
   const auto target = as_array(rock.target);
+  const double tol = rock.tolerance;
+  const double budget_seconds = 60.0 * rock.budget_minutes;
   regress::MicroParameters micro = rep.initial.micro;
   std::array<double, 4> aimed = target;  // what the current proposal was inverted for
-  std::optional<std::size_t> best;
-  double last_iteration_seconds = 0.0;
+  std::array<std::vector<Observation>, 4> observations;
+  std::uint64_t next_seed = rock.first_seed;
+  BatchPlan plan = minimum;
+  // Cost model of a batch: a UCS test takes `ucs_seconds` on one core, a tension test
+  // `tension_ratio` of that, and the worker pool keeps the cores busy.
+  double ucs_seconds = 0.0, tension_ratio = 1.0 / 6.0;
+  const double workers = std::max(1, req.workers);
+  const auto cost = [&](const BatchPlan& p) {
+    return ucs_seconds * (p.ucs + tension_ratio * p.tension) / workers;
+  };
   for (int it = 1;; ++it) {
-    // Budget: this verification and the held-out check must both fit.
-    const bool runs_left = rep.runs + 2 * runs_per_verification <= rock.budget_runs;
-    const bool time_left =
-        it == 1 || elapsed() + 2.0 * last_iteration_seconds <= 60.0 * rock.budget_minutes;
-    if (!runs_left || !time_left) break;
-    const double t0 = elapsed();
+    if (it > 1) {
+      // (No clock before the first batch: under MPI its start is the workers' first collective.)
+      const double now = elapsed();
+      // Fit the batch in what is left of the budget: shrunk towards the minimum, or none.
+      const auto fits = [&](const BatchPlan& p) {
+        return now + cost(p) <= budget_seconds && rep.runs + p.ucs + p.tension <= rock.budget_runs;
+      };
+      if (!fits(minimum)) break;
+      for (double f = 1.0; !fits(plan) && f > 0.0; f -= 0.05)
+        plan = {std::max(minimum.ucs, int(plan.ucs * f)),
+                std::max(minimum.tension, int(plan.tension * f))};
+    }
     IterationRecord rec;
     rec.iteration = it;
     rec.predicted = regress::predict(req.relations, micro, rock.phi_b_deg);
-    rec.verification = verify(req, micro, seeds, study, fmt::format("iteration {}", it));
-    rep.runs += runs_per_verification;
-    last_iteration_seconds = elapsed() - t0;
+    const auto predicted = as_array(rec.predicted);
+    if (it > 1) rec.prediction = population_at(observations, predicted, target, tol);
+    rec.verification = run_batch_at(req, micro, plan, next_seed, predicted, study,
+                                    fmt::format("iteration {}", it), observations);
+    const Verification& v = rec.verification;
+    next_seed += std::uint64_t(std::max(plan.ucs, plan.tension));
+    rep.runs += plan.ucs + plan.tension;
+    rep.ucs_tests += plan.ucs;
+    rep.tension_tests += plan.tension;
+    {
+      // The cost model from this batch: the tension/UCS ratio of the runs' own times, the scale
+      // from the batch's wall time.
+      if (v.ucs_run_seconds > 0 && v.tension_run_seconds > 0)
+        tension_ratio = std::clamp(v.tension_run_seconds / v.ucs_run_seconds, 0.02, 2.0);
+      const double units = plan.ucs + tension_ratio * plan.tension;
+      if (units > 0) ucs_seconds = v.wall_seconds * workers / units;
+    }
+    rec.estimate = population_at(observations, predicted, target, tol);
+    if (rec.prediction) {
+      rec.agrees = check_against(*rec.prediction, v, rec.estimate);
+      rec.check_agrees = v.complete;
+      for (bool a : rec.agrees) rec.check_agrees = rec.check_agrees && a;
+    }
     rec.cumulative_wall_seconds = elapsed();
     rec.cumulative_runs = rep.runs;
-    rep.history.push_back(rec);
-    if (req.on_iteration) req.on_iteration(rec);
-    const Verification& v = rec.verification;
-    if (!v.complete) {
-      if (!best) {
-        rep.status = "runs_failed";
-        rep.message = "the verification runs of the first proposal failed: " + v.message;
-        rep.wall_seconds = elapsed();
-        return rep;
+    bool usable = true;
+    for (int k = 0; k < 4; ++k) usable = usable && !observations[k].empty();
+    if (!usable) {
+      rep.history.push_back(rec);
+      if (req.on_iteration) req.on_iteration(rep.history.back());
+      rep.status = "runs_failed";
+      rep.message = "the verification runs of the first proposal failed: " + v.message;
+      rep.wall_seconds = elapsed();
+      return rep;
+    }
+    bool correcting = false;
+    for (int k = 0; k < 4; ++k)
+      correcting = correcting || std::fabs(rec.estimate.relative_error[k]) > 0.5 * tol;
+    if (rec.estimate.all_pinned && rec.check_agrees) {
+      rec.decision = "stop: every interval inside the tolerance, the fresh batch agreed";
+    } else {
+      std::array<int, 4> specimens{};
+      for (int k = 0; k < 4; ++k) specimens[k] = int(observations[k].size());
+      const BatchPlan wanted = plan_batch(rec.estimate, specimens, false, tol, minimum);
+      if (correcting) {
+        aimed = corrected_targets(target, predicted, rec.estimate.estimate, aimed, tol);
+        micro = regress::invert_nlopt(req.relations, from_array(aimed), rock.phi_b_deg).micro;
+        // A small correction (every estimate within the tolerance) lands near: half of what the
+        // estimate still needs goes to the new proposal, so that the accepted proposal's
+        // estimate rests on specimens run at it, not only on specimens carried to it. A large
+        // one is first seen with the minimum batch.
+        plan = rec.estimate.within ? BatchPlan{std::max(minimum.ucs, wanted.ucs / 2),
+                                               std::max(minimum.tension, wanted.tension / 2)}
+                                   : minimum;
+        rec.decision = fmt::format("correct the proposal; next batch {} UCS, {} tension", plan.ucs,
+                                   plan.tension);
+      } else {
+        plan = wanted;
+        rec.decision = fmt::format("add specimens ({} UCS, {} tension)", plan.ucs, plan.tension);
       }
-      break;  // keep the best complete iteration
     }
-    if (!best || v.largest_error < rep.history[*best].verification.largest_error)
-      best = rep.history.size() - 1;
-    if (v.largest_error <= rock.tolerance) break;
-    // 3: the relations corrected by the residuals measured at this proposal (ratio, then secant).
-    const auto point = [](const IterationRecord& r) {
-      CorrectionPoint p{as_array(r.predicted), {}};
-      for (int k = 0; k < 4; ++k) p.measured[k] = r.verification.properties[k].mean;
-      return p;
-    };
-    std::optional<CorrectionPoint> before;
-    if (rep.history.size() >= 2 && rep.history[rep.history.size() - 2].verification.complete)
-      before = point(rep.history[rep.history.size() - 2]);
-    std::array<double, 4> error{};
-    for (int k = 0; k < 4; ++k) error[k] = v.properties[k].relative_error;
-    aimed = hold_settled(corrected_targets(target, point(rec), before, rock.tolerance), aimed,
-                         error, rock.tolerance);
-    const regress::InversionResult next =
-        regress::invert_nlopt(req.relations, from_array(aimed), rock.phi_b_deg);
-    micro = next.micro;
+    rep.history.push_back(rec);
+    if (req.on_iteration) req.on_iteration(rep.history.back());
+    if (rec.estimate.all_pinned && rec.check_agrees) break;
   }
-  if (!best) {
-    rep.status = "tolerance_not_met";
-    rep.message = fmt::format("the budget ({} runs, {:g} min) allows no verification",
-                              rock.budget_runs, rock.budget_minutes);
-    rep.wall_seconds = elapsed();
-    return rep;
+  // The accepted proposal is the last one run: the estimate is at it, and its batch (fresh seeds,
+  // predicted before it ran) is the held-out check.
+  const IterationRecord& last = rep.history.back();
+  rep.population = last.estimate;
+  rep.verification.micro = last.verification.micro;
+  rep.verification.ucs_tests = rep.ucs_tests;
+  rep.verification.tension_tests = rep.tension_tests;
+  rep.verification.complete = true;
+  for (const IterationRecord& r : rep.history) {
+    rep.verification.seeds.insert(rep.verification.seeds.end(), r.verification.seeds.begin(),
+                                  r.verification.seeds.end());
+    rep.verification.complete = rep.verification.complete && r.verification.complete;
+    if (!r.verification.message.empty())
+      rep.verification.message +=
+          (rep.verification.message.empty() ? "" : "; ") + r.verification.message;
   }
-  rep.verification = rep.history[*best].verification;
-  {
-    const auto predicted = as_array(rep.history[*best].predicted);
-    std::array<std::vector<double>, 4> samples;
-    for (std::size_t i = 0; i < rep.verification.seeds.size(); ++i) {
-      std::array<double, 4> corrected{};
-      for (int k = 0; k < 4; ++k)
-        corrected[k] = target[k] * predicted[k] / rep.verification.properties[k].values.at(i);
-      const regress::MicroParameters m =
-          regress::invert_nlopt(req.relations, from_array(corrected), rock.phi_b_deg).micro;
-      rep.per_realisation.push_back(m);
-      const double v[4] = {m.k_star, m.E_star_GPa, m.t_MPa, m.c_MPa};
-      for (int k = 0; k < 4; ++k) samples[k].push_back(v[k]);
-    }
-    for (int k = 0; k < 4; ++k) {
-      const PropertyStats st = property_stats(1.0, samples[k]);
-      rep.micro_mean[k] = st.mean;
-      rep.micro_cov[k] = st.cov;
-    }
+  for (int k = 0; k < 4; ++k) {
+    PropertyStats& p = rep.verification.properties[k];
+    const PopulationEstimate& e = last.estimate.estimate[k];
+    p.target = target[k];
+    for (const Observation& o : observations[k]) p.values.push_back(o.measured);
+    p.mean = e.mean;
+    p.cov = e.cov();
+    p.relative_error = last.estimate.relative_error[k];
+    p.ci_low = e.ci_low;
+    p.ci_high = e.ci_high;
+    p.specimens = e.specimens;
   }
-  // 4: the accepted micro-parameters on realisations they never saw.
-  rep.held_out = verify(req, rep.verification.micro, fresh, study, "held-out check");
-  rep.runs += runs_per_verification;
-  rep.held_out_agrees = rep.held_out.complete;
-  for (int k = 0; k < 4 && rep.held_out_agrees; ++k) {
-    const PropertyStats& h = rep.held_out.properties[k];
-    const double m = rep.verification.properties[k].mean;
-    rep.held_out_agrees = m >= h.ci_low && m <= h.ci_high;
-  }
+  rep.verification.largest_error = last.estimate.largest_error;
+  rep.held_out = last.verification;
+  rep.held_out_prediction = last.prediction;
+  rep.held_out_agrees = last.prediction.has_value() && last.check_agrees;
   int worst = 0;
   for (int k = 1; k < 4; ++k)
-    if (std::fabs(rep.verification.properties[k].relative_error) >
-        std::fabs(rep.verification.properties[worst].relative_error))
+    if (std::fabs(last.estimate.relative_error[k]) > std::fabs(last.estimate.relative_error[worst]))
       worst = k;
-  const double worst_error = rep.verification.properties[worst].relative_error;
-  if (rep.verification.largest_error <= rock.tolerance) {
-    rep.status = "calibrated";
-    rep.message = fmt::format("all four properties within {:g} % after {} iteration(s)",
-                              100 * rock.tolerance, rep.history.size());
-  } else {
+  const auto interval = [&](int k) {
+    const PopulationEstimate& e = last.estimate.estimate[k];
+    return fmt::format("estimate {:+.2f} %, 95 % interval [{:+.2f}, {:+.2f}] % on {} specimens",
+                       100 * last.estimate.relative_error[k], 100 * (e.ci_low / target[k] - 1),
+                       100 * (e.ci_high / target[k] - 1), e.specimens);
+  };
+  const std::string spent = fmt::format("{} UCS and {} tension tests in {} batch(es)",
+                                        rep.ucs_tests, rep.tension_tests, rep.history.size());
+  if (!last.estimate.within) {
     rep.status = "tolerance_not_met";
     rep.message = fmt::format(
-        "{} missed by {:+.2f} % (tolerance {:g} %) within the budget of {} runs / {:g} min",
-        kPropertyNames[worst], 100 * worst_error, 100 * rock.tolerance, rock.budget_runs,
-        rock.budget_minutes);
+        "{} missed: {} (tolerance {:g} %) within the budget of {} runs / {:g} "
+        "min; {}",
+        kPropertyNames[worst], interval(worst), 100 * tol, rock.budget_runs, rock.budget_minutes,
+        spent);
+  } else if (!last.estimate.all_pinned) {
+    std::string which;
+    for (int k = 0; k < 4; ++k)
+      if (!last.estimate.pinned[k])
+        which += fmt::format("{}{} {}", which.empty() ? "" : "; ", kPropertyNames[k], interval(k));
+    rep.status = "not_pinned_down";
+    rep.message = fmt::format(
+        "every estimate is within {:g} %, but not every 95 % interval is inside it: {}; the "
+        "budget ({} runs / {:g} min) ended after {}",
+        100 * tol, which, rock.budget_runs, rock.budget_minutes, spent);
+  } else if (!rep.held_out_agrees) {
+    rep.status = "held_out_disagrees";
+    rep.message = last.prediction
+                      ? fmt::format(
+                            "every interval is inside {:g} %, but the last batch of fresh "
+                            "specimens disagreed with the estimate the earlier ones predicted; {}",
+                            100 * tol, spent)
+                      : fmt::format(
+                            "every interval is inside {:g} % after one batch, and the budget left "
+                            "no fresh batch to check it; {}",
+                            100 * tol, spent);
+  } else {
+    rep.status = "calibrated";
+    rep.message = fmt::format(
+        "all four population estimates within {:g} %, each 95 % interval inside it, and the last "
+        "batch of fresh specimens agreed with its prediction; {}",
+        100 * tol, spent);
   }
-  if (!rep.held_out.complete) rep.message += "; held-out runs failed: " + rep.held_out.message;
+  if (!rep.verification.complete) rep.message += "; some runs failed: " + rep.verification.message;
   rep.wall_seconds = elapsed();
-  if (!req.store_path.empty()) {
+  if (!req.store_path.empty() && cluster.coordinator()) {
     db::RunStore store(req.store_path);
     const nlohmann::json j = nlohmann::json::parse(report_json(req, rep));
     store.save_calibration(
@@ -361,6 +491,7 @@ nlohmann::json verification_json(const Verification& v) {
   nlohmann::json j{{"seeds", v.seeds}, {"complete", v.complete}};
   if (!v.message.empty()) j["message"] = v.message;
   j["largest_error"] = number_or_null(v.largest_error);
+  j["tests"] = {{"ucs", v.ucs_tests}, {"tension", v.tension_tests}};
   for (int k = 0; k < 4; ++k) {
     const PropertyStats& p = v.properties[k];
     const char* name = kPropertyNames[k];
@@ -370,7 +501,28 @@ nlohmann::json verification_json(const Verification& v) {
     j["cov"][name] = number_or_null(p.cov);
     j["relative_error"][name] = number_or_null(p.relative_error);
     j["ci95"][name] = {number_or_null(p.ci_low), number_or_null(p.ci_high)};
+    j["specimens"][name] = p.specimens;
   }
+  return j;
+}
+
+nlohmann::json population_json(const PopulationReport& r) {
+  nlohmann::json j;
+  for (int k = 0; k < 4; ++k) {
+    const PopulationEstimate& e = r.estimate[k];
+    const char* name = kPropertyNames[k];
+    j["mean"][name] = number_or_null(e.mean);
+    j["ci95"][name] = {number_or_null(e.ci_low), number_or_null(e.ci_high)};
+    j["relative_error"][name] = number_or_null(r.relative_error[k]);
+    j["standard_error"][name] = number_or_null(e.standard_error);
+    j["cov"][name] = number_or_null(e.cov());
+    j["specimens"][name] = e.specimens;
+    j["slope"][name] = number_or_null(e.slope);
+    j["slope_sd"][name] = number_or_null(e.slope_sd);
+    j["pinned"][name] = r.pinned[k];
+  }
+  j["within_tolerance"] = r.within;
+  j["all_pinned"] = r.all_pinned;
   return j;
 }
 
@@ -406,35 +558,47 @@ std::string report_json(const CalibrationRequest& req, const CalibrationReport& 
   j["initial_proposal"] = micro_json(rep.initial.micro, rock);
   if (!rep.history.empty()) {
     j["proposal"] = micro_json(rep.verification.micro, rock);
+    // The population estimate at the accepted proposal over every specimen run (values: each
+    // specimen as measured, before the local model carried it to the accepted proposal).
     j["verification"] = verification_json(rep.verification);
+    j["verification"]["population"] = population_json(rep.population);
     j["held_out"] = verification_json(rep.held_out);
     j["held_out"]["agrees_within_95"] = rep.held_out_agrees;
-    nlohmann::json spread{{"per_realisation", nlohmann::json::array()}};
-    for (const regress::MicroParameters& m : rep.per_realisation)
-      spread["per_realisation"].push_back(micro_json(m, rock));
-    const char* names[] = {"k_star", "E_star_GPa", "t_MPa", "c_MPa"};
-    for (int k = 0; k < 4; ++k) {
-      spread["mean"][names[k]] = number_or_null(rep.micro_mean[k]);
-      spread["cov"][names[k]] = number_or_null(rep.micro_cov[k]);
-    }
-    j["proposal_spread"] = spread;
+    if (rep.held_out_prediction)
+      j["held_out"]["predicted"] = population_json(*rep.held_out_prediction);
+    const IterationRecord& last = rep.history.back();
+    for (int k = 0; k < 4; ++k) j["held_out"]["agrees"][kPropertyNames[k]] = last.agrees[k];
   }
   nlohmann::json history = nlohmann::json::array();
   for (const IterationRecord& it : rep.history) {
-    nlohmann::json h{{"iteration", it.iteration},
-                     {"proposal", micro_json(it.verification.micro, rock)},
-                     {"largest_error", number_or_null(it.verification.largest_error)},
-                     {"cumulative_wall_seconds", it.cumulative_wall_seconds},
-                     {"cumulative_runs", it.cumulative_runs}};
+    nlohmann::json h{
+        {"iteration", it.iteration},
+        {"proposal", micro_json(it.verification.micro, rock)},
+        {"tests", {{"ucs", it.verification.ucs_tests}, {"tension", it.verification.tension_tests}}},
+        {"seeds", it.verification.seeds},
+        {"largest_error", number_or_null(it.estimate.largest_error)},
+        {"decision", it.decision},
+        {"batch_wall_seconds", it.verification.wall_seconds},
+        {"cumulative_wall_seconds", it.cumulative_wall_seconds},
+        {"cumulative_runs", it.cumulative_runs}};
     for (int k = 0; k < 4; ++k) {
-      h["mean"][kPropertyNames[k]] = number_or_null(it.verification.properties[k].mean);
-      h["relative_error"][kPropertyNames[k]] =
-          number_or_null(it.verification.properties[k].relative_error);
+      const char* name = kPropertyNames[k];
+      h["mean"][name] = number_or_null(it.estimate.estimate[k].mean);
+      h["relative_error"][name] = number_or_null(it.estimate.relative_error[k]);
+      h["ci95"][name] = {number_or_null(it.estimate.estimate[k].ci_low),
+                         number_or_null(it.estimate.estimate[k].ci_high)};
+      h["batch_mean"][name] = number_or_null(it.verification.properties[k].mean);
+    }
+    h["estimate"] = population_json(it.estimate);
+    if (it.prediction) {
+      h["prediction"] = population_json(*it.prediction);
+      h["check_agrees"] = it.check_agrees;
     }
     history.push_back(h);
   }
   j["history"] = history;
   j["runs"] = rep.runs;
+  j["tests"] = {{"ucs", rep.ucs_tests}, {"tension", rep.tension_tests}};
   j["wall_seconds"] = rep.wall_seconds;
   if (!rep.study.empty()) j["study"] = rep.study;
   return j.dump(2);

@@ -1,6 +1,8 @@
 #include "rockcal/calibrate/cluster.hpp"
 
+#include <algorithm>
 #include <cstdlib>
+#include <string>
 #include <thread>
 
 #ifdef ROCKCAL_HAVE_MPI
@@ -78,12 +80,36 @@ void Cluster::broadcast_start(int code) {
 }
 
 void Cluster::wait_start() {
+  if (start_waited_) return;
+  start_waited_ = true;
   int code = 0;
 #ifdef ROCKCAL_HAVE_MPI
   MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);
 #endif
   start_sent_ = true;
   if (code != 0) throw ClusterStopped(code);
+}
+
+void Cluster::broadcast_bytes(std::string& bytes) {
+  if (!distributed()) return;
+#ifdef ROCKCAL_HAVE_MPI
+  unsigned long long size = bytes.size();
+  MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+  bytes.resize(std::size_t(size));
+  // In pieces below INT_MAX bytes (MPI counts are int).
+  for (std::size_t at = 0; at < bytes.size(); at += std::size_t(1) << 30) {
+    const int n = int(std::min<std::size_t>(bytes.size() - at, std::size_t(1) << 30));
+    MPI_Bcast(bytes.data() + at, n, MPI_BYTE, 0, MPI_COMM_WORLD);
+  }
+#endif
+}
+
+double Cluster::agree(double value) {
+  if (!distributed()) return value;
+#ifdef ROCKCAL_HAVE_MPI
+  MPI_Bcast(&value, 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+#endif
+  return value;
 }
 
 void Cluster::abort(int code) {

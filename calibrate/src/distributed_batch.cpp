@@ -158,10 +158,10 @@ std::string job_message(std::uint64_t job, const std::string& key) {
   return w.bytes();
 }
 
-void work(const std::vector<Scene>& scenes) {
+void work(const std::vector<Scene>& scenes, const std::vector<BatchTests>& tests) {
   Cluster& cluster = Cluster::get();
   cluster.wait_start();
-  const std::vector<BatchJob> jobs = batch_jobs(scenes.size());
+  const std::vector<BatchJob> jobs = batch_jobs(scenes.size(), 1, tests);
   char host[256] = "unknown";
   gethostname(host, sizeof host - 1);
   for (;;) {
@@ -195,7 +195,8 @@ void work(const std::vector<Scene>& scenes) {
 }
 
 std::vector<SceneRuns> coordinate(const std::vector<Scene>& scenes, const std::string& store_path,
-                                  const std::string& label, bool quiet, const std::string& study) {
+                                  const std::string& label, bool quiet, const std::string& study,
+                                  const std::vector<BatchTests>& tests) {
   Cluster& cluster = Cluster::get();
   std::optional<db::RunStore> store;
   std::optional<long> study_id;
@@ -209,7 +210,7 @@ std::vector<SceneRuns> coordinate(const std::vector<Scene>& scenes, const std::s
     throw;
   }
   cluster.broadcast_start(0);
-  const std::vector<BatchJob> jobs = batch_jobs(scenes.size());
+  const std::vector<BatchJob> jobs = batch_jobs(scenes.size(), 1, tests);
   std::vector<std::array<std::optional<LabRun>, 2>> parts(scenes.size());
   std::vector<std::uint64_t> pending;
   std::vector<std::string> keys(jobs.size());
@@ -272,8 +273,42 @@ std::vector<SceneRuns> coordinate(const std::vector<Scene>& scenes, const std::s
   progress.end();
   std::vector<SceneRuns> out(scenes.size());
   for (std::size_t j = 0; j < scenes.size(); ++j)
-    for (auto& part : parts[j]) out[j].runs.push_back(std::move(*part));
+    for (auto& part : parts[j])
+      if (part) out[j].runs.push_back(std::move(*part));
   return out;
+}
+
+// Rank 0's records of a batch to every rank, in job order, so that every rank holds the batch's
+// result (a sequential loop on top of it, the calibration, then decides alike everywhere).
+void share_records(std::vector<SceneRuns>& out, std::size_t scenes) {
+  Cluster& cluster = Cluster::get();
+  std::string bytes;
+  if (cluster.coordinator()) {
+    Writer w;
+    for (std::size_t j = 0; j < scenes; ++j) {
+      w.u64(out[j].runs.size());
+      for (const LabRun& run : out[j].runs) {
+        w.str(encode(std::uint64_t(run.kind == solver::LabTestKind::kUniaxialCompression ? 0 : 1),
+                     run.record));
+        w.str(run.key);
+        w.u64(run.reused ? 1 : 0);
+      }
+    }
+    bytes = w.bytes();
+  }
+  cluster.broadcast_bytes(bytes);
+  if (cluster.coordinator()) return;
+  out.assign(scenes, {});
+  Reader in(bytes);
+  for (std::size_t j = 0; j < scenes; ++j)
+    for (std::uint64_t r = in.u64(); r > 0; --r) {
+      std::uint64_t kind = 0;
+      db::RunRecord record = decode(in.str(), &kind);
+      std::string key = in.str();
+      const bool reused = in.u64() != 0;
+      out[j].runs.push_back(
+          LabRun{kBatchKinds[kind], std::move(key), std::move(record), reused, false, {}});
+    }
 }
 #endif
 
@@ -282,13 +317,18 @@ std::vector<SceneRuns> coordinate(const std::vector<Scene>& scenes, const std::s
 std::vector<SceneRuns> run_batch_distributed(const std::vector<Scene>& scenes,
                                              const std::string& store_path,
                                              const std::string& label, bool quiet,
-                                             const std::string& study) {
+                                             const std::string& study,
+                                             const std::vector<BatchTests>& tests) {
 #ifdef ROCKCAL_HAVE_MPI
-  if (Cluster::get().coordinator()) return coordinate(scenes, store_path, label, quiet, study);
-  work(scenes);
-  return {};
+  std::vector<SceneRuns> out;
+  if (Cluster::get().coordinator())
+    out = coordinate(scenes, store_path, label, quiet, study, tests);
+  else
+    work(scenes, tests);
+  share_records(out, scenes.size());
+  return out;
 #else
-  (void)scenes, (void)store_path, (void)label, (void)quiet, (void)study;
+  (void)scenes, (void)store_path, (void)label, (void)quiet, (void)study, (void)tests;
   throw std::logic_error("distributed batch in a build without MPI");
 #endif
 }

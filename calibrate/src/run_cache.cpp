@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 
 #include "batch_internal.hpp"
 #include "rockcal/calibrate/cluster.hpp"
@@ -119,8 +120,9 @@ class SpecimenCache {
   }
 
  private:
-  // A calibration's verification and held-out specimens (2 x R) with room to spare; a few MB each.
-  static constexpr std::size_t kCapacity = 16;
+  // A calibration batch's specimens (the UCS tests' seeds are shared with tension tests, and the
+  // odd UCS tests run last) with room to spare; a few MB each.
+  static constexpr std::size_t kCapacity = 64;
   std::mutex mutex_;
   std::vector<std::pair<std::string, std::shared_ptr<const solver::Specimen>>> entries_;
 };
@@ -167,13 +169,15 @@ SceneRuns run_scene_tests(const Scene& scene, const std::vector<solver::LabTestK
 
 std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::string& store_path,
                                  int workers, const std::string& label, bool quiet,
-                                 const std::string& study) {
+                                 const std::string& study, const std::vector<BatchTests>& tests) {
+  if (!tests.empty() && tests.size() != scenes.size())
+    throw std::invalid_argument("run_batch: one BatchTests per scene");
   if (Cluster::get().distributed())
-    return detail::run_batch_distributed(scenes, store_path, label, quiet, study);
+    return detail::run_batch_distributed(scenes, store_path, label, quiet, study, tests);
   // One job per lab test (detail::batch_jobs); the tests of one seed share a specimen through
   // the specimen cache.
   const int threads = std::max(1, std::min<int>(workers, int(2 * scenes.size())));
-  const std::vector<detail::BatchJob> jobs = detail::batch_jobs(scenes.size(), threads);
+  const std::vector<detail::BatchJob> jobs = detail::batch_jobs(scenes.size(), threads, tests);
   std::vector<std::array<std::optional<SceneRuns>, 2>> parts(scenes.size());
   if (!store_path.empty()) {
     db::RunStore check(store_path);  // refuse a bad store before any work
@@ -223,6 +227,7 @@ std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::st
   std::vector<SceneRuns> out(scenes.size());
   for (std::size_t j = 0; j < scenes.size(); ++j) {
     for (auto& part : parts[j]) {
+      if (!part) continue;  // a test this scene did not run
       if (!out[j].specimen && part->specimen) out[j].specimen = std::move(part->specimen);
       out[j].runs.push_back(std::move(part->runs.front()));
     }

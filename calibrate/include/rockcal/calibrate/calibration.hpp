@@ -1,16 +1,19 @@
 // `rockcal calibrate`: flat-joint micro-parameters for a rock, proposed by inverting the
-// micro-macro relations and verified (and corrected) by running the numerical lab tests.
+// micro-macro relations and verified (and corrected) by running the numerical lab tests. What is
+// calibrated is the rock, the population of specimens, not a few seeds (docs/calibration.md):
 //
 // 0. Reachability: before any DEM run, the relations are inverted; a target they cannot reach
-//    within the parameter bounds (UCS/TS or nu outside what the model produces) stops the
-//    calibration with the nearest reachable point, unless forced.
+//    within the parameter bounds stops the calibration with the nearest reachable point.
 // 1. Proposal: NLopt inversion of the relations (regress::invert_nlopt) at the rock's phi_b.
-// 2. Verification: UCS and direct-tension tests on R random specimens (seeds 1..R), in parallel.
-// 3. Correction: while a property's mean misses the tolerance and the budget allows, the targets
-//    are divided by the measured/predicted ratio of each property (the relations corrected by the
-//    residuals measured at the current proposal) and inverted again; the same seeds are used at
-//    every iteration (common random numbers), so a step is not drowned in packing noise.
-// 4. Held-out check: the final proposal on R fresh seeds it never saw, with a 95 % interval.
+// 2. Batches on fresh seeds: every batch runs UCS and direct-tension tests on seeds no earlier
+//    batch used, as many of each as the scatter and cost of the test ask for.
+// 3. Population estimate: every specimen so far is pooled at the current proposal through the
+//    local model of population.hpp (measured against the relations' prediction), with a 95 %
+//    interval; a property off the target is corrected by the same model and the relations
+//    inverted again; one on target but not pinned down gets more specimens.
+// 4. Held-out check: each batch is predicted before it runs; the calibration ends calibrated only
+//    when every interval is inside the tolerance and the last batch, run at the accepted
+//    proposal, agreed with its prediction.
 #pragma once
 
 #include <array>
@@ -19,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "rockcal/calibrate/population.hpp"
 #include "rockcal/calibrate/rock.hpp"
 #include "rockcal/calibrate/scene.hpp"
 #include "rockcal/regress/inversion.hpp"
@@ -30,24 +34,47 @@ constexpr std::array<const char*, 4> kPropertyNames = {"UCS", "TS", "E", "nu"};
 
 struct PropertyStats {
   double target = 0.0;
-  std::vector<double> values;  // one per realisation
+  std::vector<double> values;  // one per specimen
   double mean = 0.0, cov = 0.0, relative_error = 0.0;
   double ci_low = 0.0, ci_high = 0.0;  // 95 % interval of the mean (Student t)
+  int specimens = 0;
 };
 
+// One batch: the tests run at one proposal on fresh seeds, summarised on their own.
 struct Verification {
   regress::MicroParameters micro;
-  std::vector<std::uint64_t> seeds;
-  std::array<PropertyStats, 4> properties;
-  double largest_error = 0.0;  // max |relative error| over the four properties
-  bool complete = false;       // every run completed (otherwise message says which failed)
+  std::vector<std::uint64_t> seeds;         // every seed of the batch
+  int ucs_tests = 0, tension_tests = 0;     // UCS tests on the first ucs_tests seeds
+  std::array<PropertyStats, 4> properties;  // the batch's own means
+  double largest_error = 0.0;               // max |relative error| over the four properties
+  bool complete = false;  // every run completed (otherwise message says which failed)
   std::string message;
+  double wall_seconds = 0.0;
+  double ucs_run_seconds = 0.0, tension_run_seconds = 0.0;  // mean time of one run of each
+};
+
+// The population estimate of the four properties at one proposal, and whether each is pinned
+// down: its 95 % interval inside target x (1 -+ tolerance).
+struct PopulationReport {
+  std::array<PopulationEstimate, 4> estimate;
+  std::array<double, 4> target{}, relative_error{};
+  std::array<bool, 4> pinned{};
+  double largest_error = 0.0;
+  bool within = false;      // every |relative error| <= tolerance
+  bool all_pinned = false;  // every interval inside the tolerance band
 };
 
 struct IterationRecord {
   int iteration = 0;
-  Verification verification;
+  Verification verification;           // this batch
   regress::MacroProperties predicted;  // what the relations predicted for this proposal
+  // What the specimens before this batch predicted at its proposal (absent for the first), and
+  // whether the batch's means agreed with it: each batch is a held-out check of the estimate.
+  std::optional<PopulationReport> prediction;
+  std::array<bool, 4> agrees{};
+  bool check_agrees = false;
+  PopulationReport estimate;  // all specimens so far, at this proposal
+  std::string decision;       // what the loop did next: correct, add specimens, stop
   double cumulative_wall_seconds = 0.0;
   int cumulative_runs = 0;  // lab-test runs so far (a UCS or a tension test each)
 };
@@ -83,20 +110,24 @@ struct CalibrationRequest {
 };
 
 struct CalibrationReport {
-  // calibrated | tolerance_not_met | unreachable | runs_failed
+  // calibrated | not_pinned_down | held_out_disagrees | tolerance_not_met | unreachable |
+  // runs_failed
   std::string status;
   std::string message;
   Reachability envelope;             // the envelope's verdict on the targets
   regress::InversionResult initial;  // the relations' proposal (and their reachability verdict)
   std::vector<IterationRecord> history;
-  Verification verification;     // the accepted iteration, on the calibration seeds
-  Verification held_out;         // the same micro-parameters on fresh seeds
-  bool held_out_agrees = false;  // each verification mean inside the held-out 95 % interval
-  // The spread of the proposal: for each verification realisation alone, the micro-parameters the
-  // residual correction would give (its own measured/predicted ratios), so the mean and COV say
-  // how far specimen-to-specimen scatter moves each parameter.
-  std::vector<regress::MicroParameters> per_realisation;
-  std::array<double, 4> micro_mean{}, micro_cov{};  // k*, E*, t, c
+  // The accepted proposal's population estimate over every specimen the calibration ran: per
+  // property the pooled mean, its 95 % interval and the number of specimens (values: every
+  // specimen's measurement, as measured).
+  Verification verification;
+  PopulationReport population;
+  int ucs_tests = 0, tension_tests = 0;
+  // The held-out check: the last batch, run at the accepted proposal on fresh seeds and
+  // predicted before it ran.
+  Verification held_out;
+  std::optional<PopulationReport> held_out_prediction;
+  bool held_out_agrees = false;
   int runs = 0;
   double wall_seconds = 0.0;
   std::string study;  // the study the runs were added to
@@ -106,33 +137,36 @@ struct CalibrationReport {
 Scene rock_scene(const Scene& base, const Rock& rock, const regress::MicroParameters& micro,
                  std::uint64_t seed);
 
-// One correction step (step 3): the targets to invert next, per property, from what the relations
-// predicted for the current proposal and what the DEM measured. The first step divides each
-// target by the measured/predicted ratio (the relations corrected by the residual, assumed
-// constant). From the second on, when the last two iterations moved a property measurably, the
-// secant through them (the DEM's own slope of measured against predicted) replaces the ratio,
-// its move kept within 0.2-2 times the ratio's: a ratio step overshoots where the DEM is more
-// sensitive than the relations (UCS at high cohesion: twice), and oscillates around the target.
-struct CorrectionPoint {
-  std::array<double, 4> predicted, measured;
-};
+// One correction step: the targets to invert next, per property. A property already within half
+// the tolerance keeps the target its proposal was inverted for (`aimed`): re-correcting it moves
+// its micro-parameter by a fraction of a per cent, and through the coupling of the relations (k*
+// enters every one) that moves the properties still missing by more than the step meant to fix
+// them (Transjurane sandstone: a -0.8 % nu correction moved k* +2.3 % and cancelled a -5 % step
+// in c). Any other property is aimed where the local model (population.hpp) puts the target:
+// u_next = u_now (target / estimate)^(1 / b), b its fitted slope kept within [0.5, 2.5]. With
+// b = 1 this is the ratio step (the relations corrected by the residual); where the proposals
+// have shown the DEM's own sensitivity (UCS at high cohesion: twice the relations') it is the
+// secant, fitted to every specimen instead of two means.
 std::array<double, 4> corrected_targets(const std::array<double, 4>& target,
-                                        const CorrectionPoint& now,
-                                        const std::optional<CorrectionPoint>& before,
-                                        double tolerance);
-
-// A property already well inside the tolerance (|relative error| <= tolerance / 2) keeps the
-// target its proposal was inverted for (`aimed`) instead of being corrected again: re-correcting
-// it moves its micro-parameter by a fraction of a per cent, and through the coupling of the
-// relations (k* enters every one) that moves the properties still missing by more than the step
-// meant to fix them (Transjurane sandstone: a -0.8 % nu correction moved k* +2.3 % and cancelled a
-// -5 % step in c). With nu, E and TS held, a UCS correction moves c alone.
-std::array<double, 4> hold_settled(const std::array<double, 4>& corrected,
-                                   const std::array<double, 4>& aimed,
-                                   const std::array<double, 4>& relative_error, double tolerance);
+                                        const std::array<double, 4>& predicted_now,
+                                        const std::array<PopulationEstimate, 4>& estimate,
+                                        const std::array<double, 4>& aimed, double tolerance);
 
 // Mean, COV, relative error and 95 % interval of the mean.
 PropertyStats property_stats(double target, const std::vector<double>& values);
+
+// How many UCS and tension tests the next batch runs: the minimum of the rock (realisations),
+// raised to what the estimate needs for every interval to fit inside the tolerance
+// (population.hpp, specimens_needed) when the properties are on target; the minimum after a
+// correction, whose new proposal must first be seen.
+struct BatchPlan {
+  int ucs = 0, tension = 0;
+};
+BatchPlan plan_batch(const PopulationReport& now, const std::array<int, 4>& specimens,
+                     bool correcting, double tolerance, const BatchPlan& minimum);
+// The minimum batch of a rock: `realisations` UCS tests (auto: one per core, at least 2), and
+// three times as many tension tests (one costs about a sixth of a UCS test).
+BatchPlan minimum_batch(const Rock& rock, int workers);
 
 CalibrationReport calibrate_rock(const CalibrationRequest& request);
 

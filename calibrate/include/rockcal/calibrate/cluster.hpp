@@ -41,12 +41,19 @@ class Cluster {
   // expect_batch (code != 0): broadcasts the go/stop word the workers wait for. Idempotent.
   void broadcast_start(int code);
   // Worker side of broadcast_start: returns when rank 0 says go, throws ClusterStopped otherwise.
+  // Only the first batch of a process waits: later batches (a calibration runs several) start
+  // when rank 0 hands out their runs.
   void wait_start();
+  // Rank 0's bytes to every rank (collective: every rank calls it at the same point).
+  void broadcast_bytes(std::string& bytes);
+  // Rank 0's value to every rank (collective), e.g. its clock, so that decisions taken on it
+  // (a calibration's time budget) are the same on every rank. Returns `value` when not distributed.
+  double agree(double value);
   [[noreturn]] void abort(int code);
 
  private:
   int rank_ = 0, size_ = 1, threads_per_rank_ = 1;
-  bool started_ = false, batch_expected_ = false, start_sent_ = false;
+  bool started_ = false, batch_expected_ = false, start_sent_ = false, start_waited_ = false;
 };
 
 }  // namespace rockcal::calibrate

@@ -2,6 +2,7 @@
 // specimen structure and what a calibration may spend (the rock-file format, docs/rocks.md).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -25,7 +26,10 @@ struct Rock {
   // Calibration: relative tolerance on the mean of each property, realisations per verification,
   // budget in lab-test runs (a UCS or a tension test on one specimen) and in wall minutes.
   double tolerance = 0.02;
-  int realisations = 3;
+  // Minimum UCS tests per batch; 0 is `auto` (one per core, at least 2). Tension tests: three
+  // times as many. More are added while an interval is wider than the tolerance.
+  int realisations = 0;
+  std::uint64_t first_seed = 1;  // batches take seeds first_seed, first_seed + 1, ... once each
   int budget_runs = 30;
   double budget_minutes = 10.0;
 };

@@ -47,10 +47,18 @@ SceneRuns run_scene_tests(const Scene& scene, const std::vector<solver::LabTestK
 // Under mpirun with several ranks (Cluster::get().distributed()) rank 0 alone opens the store and
 // hands the runs not yet stored to the other ranks, which compute them on threads_per_rank()
 // threads each and send the records back; the same inputs give the same stored records as the
-// worker pool. Every rank must call it with the same scenes; the workers get an empty result.
+// worker pool. Every rank must call it with the same scenes, and every rank gets the records.
+// `tests` (one entry per scene, or empty for both tests on every scene) picks the tests of each
+// scene: a calibration runs many cheap tension tests and fewer UCS tests. out[j].runs holds the
+// tests run, UCS first. Under MPI every rank gets the records (rank 0 broadcasts them), so a
+// sequential loop built on the batch (the calibration) takes the same decisions on every rank.
+struct BatchTests {
+  bool ucs = true, tension = true;
+};
 std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::string& store_path,
                                  int workers, const std::string& label, bool quiet,
-                                 const std::string& study = "");
+                                 const std::string& study = "",
+                                 const std::vector<BatchTests>& tests = {});
 
 // Whether a stored status word marks a quasi-static lab value (completed, strain_limit): the only
 // runs that studies, fits and calibrations use as data.

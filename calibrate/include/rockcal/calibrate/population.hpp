@@ -1,0 +1,50 @@
+// The population estimate of one macro property at the current proposal, pooled over every
+// specimen the calibration has run (docs/calibration.md, "The estimate is the population's").
+//
+// Specimen i was run at proposal p_i, where the relations predict u_i; it measured m_i. The
+// local model says the DEM follows the relations up to a factor and a slope in log space:
+//   log m_i = a + b log(u_i / u_now) + e_i,   e_i ~ N(0, s^2),
+// with the slope's prior b ~ N(1, slope_prior_sd^2): b = 1 is the ratio model (the DEM is the
+// relations times a residual factor), and the data move b where the proposals were far enough
+// apart to show the DEM's own sensitivity (UCS at high cohesion: about twice the relations').
+// Each specimen is carried to the current proposal, m_i (u_now / u_i)^b, and the estimate is
+// the mean of the carried values; its standard error adds the slope's uncertainty to the
+// specimens' scatter, so specimens far from the current proposal widen the interval instead of
+// biasing the estimate silently.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace rockcal::calibrate {
+
+struct Observation {
+  double predicted = 0.0;  // what the relations predict at the specimen's proposal
+  double measured = 0.0;   // what the specimen measured
+};
+
+struct PopulationEstimate {
+  int specimens = 0;
+  double mean = 0.0;                   // population mean at the current proposal
+  double standard_error = 0.0;         // of the mean: scatter and slope uncertainty
+  double sd = 0.0;                     // specimen-to-specimen standard deviation (carried values)
+  double ci_low = 0.0, ci_high = 0.0;  // 95 % interval of the mean (Student t, n - 1 dof)
+  double slope = 1.0, slope_sd = 0.0;  // b and its posterior standard deviation
+  double cov() const { return mean != 0.0 ? sd / mean : 0.0; }
+};
+
+// The default prior on the slope: the DEM's sensitivity is the relations' within a factor 2.
+inline constexpr double kSlopePriorSd = 0.5;
+
+// nan fields when there is no observation; a zero-width interval from a single one.
+PopulationEstimate pooled_estimate(const std::vector<Observation>& observations,
+                                   double predicted_now, double slope_prior_sd = kSlopePriorSd);
+
+// Two-sided 95 % Student t quantile for dof degrees of freedom (infinity below 1).
+double student_t95(int dof);
+
+// How many specimens in all the estimate needs for its 95 % interval to have half-width
+// `half_width` (relative to the mean), given its relative scatter `cov`; at least `minimum`.
+int specimens_needed(double cov, double half_width, int minimum);
+
+}  // namespace rockcal::calibrate
