@@ -29,7 +29,7 @@ struct CalibrateArgs {
   std::string rock, coefficients, scene, db, out = "out/calibrate";
   bool no_db = false, json = false, no_progress = false, force = false;
   int threads = 0;
-  std::optional<double> tol, budget_minutes, width_over_d;
+  std::optional<double> tol, ucs_tol, budget_minutes, width_over_d;
   std::optional<int> realisations, budget_runs;
 };
 
@@ -112,6 +112,11 @@ int execute(const CalibrateArgs& a) {
           fmt::format("--tol = {} is outside the allowed range [0.0001, 0.5]", *a.tol));
     rock.tolerance = *a.tol;
   }
+  if (a.ucs_tol) {
+    check(*a.ucs_tol >= 1e-4 && *a.ucs_tol <= 0.5,
+          fmt::format("--ucs-tol = {} is outside the allowed range [0.0001, 0.5]", *a.ucs_tol));
+    rock.ucs_tolerance = *a.ucs_tol;
+  }
   if (a.realisations) {
     check(
         *a.realisations >= 1 && *a.realisations <= 100,
@@ -184,7 +189,7 @@ int execute(const CalibrateArgs& a) {
         << fmt::format(
                "{}: target UCS {:g} MPa, TS {:g} MPa, E {:g} GPa, nu {:g}; phi_b {:g} deg, w/d "
                "{:g}, "
-               "batches of at least {}, tolerance {:g} %, budget {} runs / {:g} min; relations: "
+               "batches of at least {}, tolerance {}, budget {} runs / {:g} min; relations: "
                "{}\n",
                rock.name, rock.target.ucs_MPa, rock.target.ts_MPa, rock.target.E_GPa,
                rock.target.nu, rock.phi_b_deg, rock.width_over_d,
@@ -192,7 +197,7 @@ int execute(const CalibrateArgs& a) {
                            calibrate::minimum_batch(rock, req.workers).ucs,
                            calibrate::minimum_batch(rock, req.workers).tension,
                            rock.realisations == 0 ? " (auto)" : ""),
-               100 * rock.tolerance, rock.budget_runs, rock.budget_minutes, req.relations.source)
+               rock.tolerance_text(), rock.budget_runs, rock.budget_minutes, req.relations.source)
         << std::flush;
   const calibrate::CalibrationReport rep = calibrate::calibrate_rock(req);
   if (!coordinator) return exit_code(rep.status);
@@ -248,10 +253,16 @@ int execute(const CalibrateArgs& a) {
     }
     for (int k = 0; k < 4; ++k) plot.insert(plot.end(), {each[k], low[k], high[k], batch[k]});
     for (double sign : {1.0, -1.0})
-      plot.push_back({sign > 0 ? fmt::format("tolerance +-{:g} %", 100 * rock.tolerance) : "",
+      plot.push_back({sign > 0 ? "tolerance +-" + rock.tolerance_text() : "",
                       {0.0, rep.wall_seconds},
                       {sign * 100 * rock.tolerance, sign * 100 * rock.tolerance},
                       false});
+    if (rock.ucs_tolerance)
+      for (double sign : {1.0, -1.0})
+        plot.push_back({sign > 0 ? "UCS tolerance" : "",
+                        {0.0, rep.wall_seconds},
+                        {sign * 100 * *rock.ucs_tolerance, sign * 100 * *rock.ucs_tolerance},
+                        false});
     write_svg_plot(a.out + "/calibration_error_vs_time.svg", plot,
                    {"Calibration of " + rock.name +
                         ": population estimate's error (95 % interval) against run time",
@@ -305,6 +316,8 @@ void add_calibrate_command(CLI::App& app) {
   c->add_option("--scene", a->scene, "scene TOML for loading/run options (default: built-in)")
       ->check(CLI::ExistingFile);
   c->add_option("--tol", a->tol, "relative tolerance on each mean (default: rock file, 0.02)");
+  c->add_option("--ucs-tol", a->ucs_tol,
+                "UCS's own tolerance (default: rock file's ucs_tolerance, else --tol)");
   c->add_option("--realisations", a->realisations,
                 "minimum UCS tests per batch (default: rock file, auto = one per core, >= 2; "
                 "tension tests: three times as many)");

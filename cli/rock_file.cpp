@@ -155,6 +155,7 @@ calibrate::Rock read_rock(const std::string& path) {
              false);
   read_table(root, path, "calibration",
              {{"tolerance", number(r.tolerance, "[]", 1e-4, 0.5)},
+              {"ucs_tolerance", optional_number(r.ucs_tolerance, "[]", 1e-4, 0.5)},
               {"realisations", integer_or_auto(r.realisations, 1, 100)},
               {"budget_runs", integer(r.budget_runs, 2, 100000)},
               {"budget_minutes", number(r.budget_minutes, "(]", 0, 1e5)},

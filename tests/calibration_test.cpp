@@ -143,13 +143,13 @@ TEST(Calibration, TheCorrectionLandsWhereTheDemIsTwiceAsSensitive) {
     // (The log-linear model carries a linear DEM with a curvature error of ~0.4 % over 10 %.)
     EXPECT_NEAR(estimate[k].mean / dem(now[k]), 1.0, 5e-3) << k;
   }
-  const auto next = corrected_targets(target, now, estimate, target, 0.02);
+  const auto next = corrected_targets(target, now, estimate, target, {0.02, 0.02, 0.02, 0.02});
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(next[k] / (0.99 * target[k]), 1.0, 3e-3) << k;
   // A property within half the tolerance keeps the target its proposal was aimed at.
   std::array<PopulationEstimate, 4> settled = estimate;
   settled[3].mean = target[3] * 1.008;
   const std::array<double, 4> aimed{1, 2, 3, 4};
-  EXPECT_DOUBLE_EQ(corrected_targets(target, now, settled, aimed, 0.02)[3], 4.0);
+  EXPECT_DOUBLE_EQ(corrected_targets(target, now, settled, aimed, {0.02, 0.02, 0.02, 0.02})[3], 4.0);
 }
 
 TEST(Calibration, PooledEstimateAtOneProposalIsTheStudentTMean) {
@@ -172,10 +172,10 @@ TEST(Calibration, PooledEstimateAtOneProposalIsTheStudentTMean) {
   PopulationReport r;
   r.estimate[1].mean = 10, r.estimate[1].sd = 1.0;  // TS: 10 % scatter, on target
   for (int k : {0, 2, 3}) r.pinned[k] = true;
-  const BatchPlan plan = plan_batch(r, {10, 12, 10, 10}, false, 0.02, {2, 6});
+  const BatchPlan plan = plan_batch(r, {10, 12, 10, 10}, false, {0.02, 0.02, 0.02, 0.02}, {2, 6});
   EXPECT_EQ(plan.ucs, 2);
   EXPECT_GE(plan.tension, 80);
-  EXPECT_EQ(plan_batch(r, {10, 12, 10, 10}, true, 0.02, {2, 6}).tension, 6);
+  EXPECT_EQ(plan_batch(r, {10, 12, 10, 10}, true, {0.02, 0.02, 0.02, 0.02}, {2, 6}).tension, 6);
 }
 
 TEST(Calibration, UnreachableTargetStopsBeforeAnyRun) {

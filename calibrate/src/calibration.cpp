@@ -98,19 +98,20 @@ Verification run_batch_at(const CalibrationRequest& req, const regress::MicroPar
 
 PopulationReport population_at(const std::array<std::vector<Observation>, 4>& observations,
                                const std::array<double, 4>& predicted,
-                               const std::array<double, 4>& target, double tolerance) {
+                               const std::array<double, 4>& target,
+                               const std::array<double, 4>& tolerance) {
   PopulationReport r;
   r.target = target;
   r.within = r.all_pinned = true;
   for (int k = 0; k < 4; ++k) {
     const PopulationEstimate& e = r.estimate[k] = pooled_estimate(observations[k], predicted[k]);
     r.relative_error[k] = (e.mean - target[k]) / target[k];
-    r.pinned[k] = e.specimens >= 2 && e.ci_low >= target[k] * (1 - tolerance) &&
-                  e.ci_high <= target[k] * (1 + tolerance);
+    r.pinned[k] = e.specimens >= 2 && e.ci_low >= target[k] * (1 - tolerance[k]) &&
+                  e.ci_high <= target[k] * (1 + tolerance[k]);
     const double err = std::isfinite(r.relative_error[k]) ? std::fabs(r.relative_error[k])
                                                           : std::numeric_limits<double>::infinity();
     r.largest_error = std::max(r.largest_error, err);
-    r.within = r.within && err <= tolerance;
+    r.within = r.within && err <= tolerance[k];
     r.all_pinned = r.all_pinned && r.pinned[k];
   }
   return r;
@@ -167,11 +168,12 @@ Scene rock_scene(const Scene& base, const Rock& rock, const regress::MicroParame
 std::array<double, 4> corrected_targets(const std::array<double, 4>& target,
                                         const std::array<double, 4>& predicted_now,
                                         const std::array<PopulationEstimate, 4>& estimate,
-                                        const std::array<double, 4>& aimed, double tolerance) {
+                                        const std::array<double, 4>& aimed,
+                                        const std::array<double, 4>& tolerance) {
   std::array<double, 4> next = aimed;
   for (int k = 0; k < 4; ++k) {
     const PopulationEstimate& e = estimate[k];
-    if (!(e.mean > 0.0) || std::fabs(e.mean / target[k] - 1) <= 0.5 * tolerance) continue;
+    if (!(e.mean > 0.0) || std::fabs(e.mean / target[k] - 1) <= 0.5 * tolerance[k]) continue;
     const double b = std::clamp(e.slope, 0.5, 2.5);
     next[k] = predicted_now[k] * std::pow(target[k] / e.mean, 1.0 / b);
   }
@@ -208,14 +210,16 @@ BatchPlan minimum_batch(const Rock& rock, int workers) {
 }
 
 BatchPlan plan_batch(const PopulationReport& now, const std::array<int, 4>& specimens,
-                     bool correcting, double tolerance, const BatchPlan& minimum) {
+                     bool correcting, const std::array<double, 4>& tolerance,
+                     const BatchPlan& minimum) {
   if (correcting) return minimum;
   BatchPlan plan = minimum;
   for (int k = 0; k < 4; ++k) {
     if (now.pinned[k]) continue;
     // What is left of the band once the estimate's own offset is taken out (at least a quarter
     // of it: an estimate near the edge is not chased to an interval of zero width).
-    const double half = std::max(tolerance - std::fabs(now.relative_error[k]), 0.25 * tolerance);
+    const double half =
+        std::max(tolerance[k] - std::fabs(now.relative_error[k]), 0.25 * tolerance[k]);
     const int needed = specimens_needed(now.estimate[k].cov(), half, 2);
     const int more = std::max(0, needed - specimens[k]);
     if (k == 1)
@@ -285,7 +289,7 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
   }
   const BatchPlan minimum = minimum_batch(rock, req.workers);
   const auto target = as_array(rock.target);
-  const double tol = rock.tolerance;
+  const std::array<double, 4> tol = rock.tolerances();
   const double budget_seconds = 60.0 * rock.budget_minutes;
   regress::MicroParameters micro = rep.initial.micro;
   std::array<double, 4> aimed = target;  // what the current proposal was inverted for
@@ -304,13 +308,18 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
       // (No clock before the first batch: under MPI its start is the workers' first collective.)
       const double now = elapsed();
       // Fit the batch in what is left of the budget: shrunk towards the minimum, or none.
+      // A batch larger than the minimum takes at most half the time left, so that another batch
+      // can still correct or check what it found.
       const auto fits = [&](const BatchPlan& p) {
-        return now + cost(p) <= budget_seconds && rep.runs + p.ucs + p.tension <= rock.budget_runs;
+        const bool is_minimum = p.ucs <= minimum.ucs && p.tension <= minimum.tension;
+        const double allowed = is_minimum ? budget_seconds - now : 0.5 * (budget_seconds - now);
+        return cost(p) <= allowed && rep.runs + p.ucs + p.tension <= rock.budget_runs;
       };
       if (!fits(minimum)) break;
-      for (double f = 1.0; !fits(plan) && f > 0.0; f -= 0.05)
-        plan = {std::max(minimum.ucs, int(plan.ucs * f)),
-                std::max(minimum.tension, int(plan.tension * f))};
+      const BatchPlan wanted = plan;
+      for (double f = 1.0; !fits(plan) && f > 0.0; f -= 0.01)
+        plan = {std::max(minimum.ucs, int(wanted.ucs * f)),
+                std::max(minimum.tension, int(wanted.tension * f))};
     }
     IterationRecord rec;
     rec.iteration = it;
@@ -352,7 +361,7 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
     }
     bool correcting = false;
     for (int k = 0; k < 4; ++k)
-      correcting = correcting || std::fabs(rec.estimate.relative_error[k]) > 0.5 * tol;
+      correcting = correcting || std::fabs(rec.estimate.relative_error[k]) > 0.5 * tol[k];
     if (rec.estimate.all_pinned && rec.check_agrees) {
       rec.decision = "stop: every interval inside the tolerance, the fresh batch agreed";
     } else {
@@ -412,10 +421,12 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
   rep.held_out = last.verification;
   rep.held_out_prediction = last.prediction;
   rep.held_out_agrees = last.prediction.has_value() && last.check_agrees;
-  int worst = 0;
+  int worst = 0;  // the property furthest outside its tolerance
   for (int k = 1; k < 4; ++k)
-    if (std::fabs(last.estimate.relative_error[k]) > std::fabs(last.estimate.relative_error[worst]))
+    if (std::fabs(last.estimate.relative_error[k]) / tol[k] >
+        std::fabs(last.estimate.relative_error[worst]) / tol[worst])
       worst = k;
+  const std::string tolerance_text = rock.tolerance_text();
   const auto interval = [&](int k) {
     const PopulationEstimate& e = last.estimate.estimate[k];
     return fmt::format("estimate {:+.2f} %, 95 % interval [{:+.2f}, {:+.2f}] % on {} specimens",
@@ -429,7 +440,8 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
     rep.message = fmt::format(
         "{} missed: {} (tolerance {:g} %) within the budget of {} runs / {:g} "
         "min; {}",
-        kPropertyNames[worst], interval(worst), 100 * tol, rock.budget_runs, rock.budget_minutes,
+        kPropertyNames[worst], interval(worst), 100 * tol[worst], rock.budget_runs,
+        rock.budget_minutes,
         spent);
   } else if (!last.estimate.all_pinned) {
     std::string which;
@@ -438,26 +450,26 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
         which += fmt::format("{}{} {}", which.empty() ? "" : "; ", kPropertyNames[k], interval(k));
     rep.status = "not_pinned_down";
     rep.message = fmt::format(
-        "every estimate is within {:g} %, but not every 95 % interval is inside it: {}; the "
+        "every estimate is within {}, but not every 95 % interval is inside it: {}; the "
         "budget ({} runs / {:g} min) ended after {}",
-        100 * tol, which, rock.budget_runs, rock.budget_minutes, spent);
+        tolerance_text, which, rock.budget_runs, rock.budget_minutes, spent);
   } else if (!rep.held_out_agrees) {
     rep.status = "held_out_disagrees";
     rep.message = last.prediction
                       ? fmt::format(
-                            "every interval is inside {:g} %, but the last batch of fresh "
+                            "every interval is inside {}, but the last batch of fresh "
                             "specimens disagreed with the estimate the earlier ones predicted; {}",
-                            100 * tol, spent)
+                            tolerance_text, spent)
                       : fmt::format(
-                            "every interval is inside {:g} % after one batch, and the budget left "
+                            "every interval is inside {} after one batch, and the budget left "
                             "no fresh batch to check it; {}",
-                            100 * tol, spent);
+                            tolerance_text, spent);
   } else {
     rep.status = "calibrated";
     rep.message = fmt::format(
-        "all four population estimates within {:g} %, each 95 % interval inside it, and the last "
+        "all four population estimates within {}, each 95 % interval inside it, and the last "
         "batch of fresh specimens agreed with its prediction; {}",
-        100 * tol, spent);
+        tolerance_text, spent);
   }
   if (!rep.verification.complete) rep.message += "; some runs failed: " + rep.verification.message;
   rep.wall_seconds = elapsed();
@@ -540,6 +552,7 @@ std::string report_json(const CalibrationRequest& req, const CalibrationReport& 
                  {"nu", rock.target.nu},
                  {"units", {{"UCS", "MPa"}, {"TS", "MPa"}, {"E", "GPa"}, {"nu", "-"}}}};
   j["tolerance"] = rock.tolerance;
+  for (int k = 0; k < 4; ++k) j["tolerances"][kPropertyNames[k]] = rock.tolerances()[k];
   j["relations"] = req.relations.source;
   j["envelope"] = {{"reachable", rep.envelope.reachable},
                    {"message", rep.envelope.message},

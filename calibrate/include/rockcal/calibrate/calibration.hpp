@@ -150,7 +150,8 @@ Scene rock_scene(const Scene& base, const Rock& rock, const regress::MicroParame
 std::array<double, 4> corrected_targets(const std::array<double, 4>& target,
                                         const std::array<double, 4>& predicted_now,
                                         const std::array<PopulationEstimate, 4>& estimate,
-                                        const std::array<double, 4>& aimed, double tolerance);
+                                        const std::array<double, 4>& aimed,
+                                        const std::array<double, 4>& tolerance);
 
 // Mean, COV, relative error and 95 % interval of the mean.
 PropertyStats property_stats(double target, const std::vector<double>& values);
@@ -163,7 +164,8 @@ struct BatchPlan {
   int ucs = 0, tension = 0;
 };
 BatchPlan plan_batch(const PopulationReport& now, const std::array<int, 4>& specimens,
-                     bool correcting, double tolerance, const BatchPlan& minimum);
+                     bool correcting, const std::array<double, 4>& tolerance,
+                     const BatchPlan& minimum);
 // The minimum batch of a rock: `realisations` UCS tests (auto: one per core, at least 2), and
 // three times as many tension tests (one costs about a sixth of a UCS test).
 BatchPlan minimum_batch(const Rock& rock, int workers);

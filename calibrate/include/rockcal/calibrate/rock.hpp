@@ -2,6 +2,7 @@
 // specimen structure and what a calibration may spend (the rock-file format, docs/rocks.md).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -26,6 +27,23 @@ struct Rock {
   // Calibration: relative tolerance on the mean of each property, realisations per verification,
   // budget in lab-test runs (a UCS or a tension test on one specimen) and in wall minutes.
   double tolerance = 0.02;
+  // UCS scatters most between specimens (COV 9-16 % for granite-like c/t against 1-5 % for E and
+  // nu), so an interval inside 2 % costs it ~100-250 specimens: a rock may allow UCS its own.
+  std::optional<double> ucs_tolerance;
+  // Per property, in the order UCS, TS, E, nu.
+  std::array<double, 4> tolerances() const {
+    return {ucs_tolerance.value_or(tolerance), tolerance, tolerance, tolerance};
+  }
+  // "2 %" or "2 % (UCS 5 %)", for messages.
+  std::string tolerance_text() const {
+    auto pct = [](double v) {
+      std::string s = std::to_string(100 * v);
+      s.erase(s.find_last_not_of('0') + 1);
+      if (s.back() == '.') s.pop_back();
+      return s + " %";
+    };
+    return ucs_tolerance ? pct(tolerance) + " (UCS " + pct(*ucs_tolerance) + ")" : pct(tolerance);
+  }
   // Minimum UCS tests per batch; 0 is `auto` (one per core, at least 2). Tension tests: three
   // times as many. More are added while an interval is wider than the tolerance.
   int realisations = 0;

@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# The fresh-specimen check of a calibration (docs/calibration.md): the calibration's final
+# micro-parameters run with `rockcal run`'s default settings on specimens it never ran (seeds from
+# FIRST_SEED, default 500001, far from the calibration's batches, which count up from 1), N_UCS UCS
+# tests and N_TENSION direct-tension tests (defaults 10 and 30), two at a time; prints per property
+# the fresh mean, its standard error and 95 % interval, the relative error from the target and
+# whether it is within 3 % (UCS, TS) or 2 % (E, nu); writes fresh_check.json beside the report.
+# Usage: scripts/fresh_check.sh ROCK.toml CALIBRATION_DIR [N_UCS] [N_TENSION] [FIRST_SEED]
+set -euo pipefail
+rock=$1; dir=$2; n_ucs=${3:-10}; n_tension=${4:-30}; first=${5:-500001}
+rockcal=${ROCKCAL:-$(dirname "$0")/../build/rockcal}
+jobs=${JOBS:-2}
+work="$dir/fresh"
+mkdir -p "$work"
+python3 - "$rock" "$dir/calibration.json" "$work/scene.toml" <<'PY'
+import json, sys, tomllib
+rock = tomllib.load(open(sys.argv[1], "rb"))
+p = json.load(open(sys.argv[2]))["proposal"]
+st = rock.get("structure", {})
+spec = {"width_mm": st.get("width_mm", 54.0), "height_mm": st.get("height_mm", 108.0),
+        "width_over_d": st.get("width_over_d", 45.0), "radius_ratio": st.get("radius_ratio", 1.66),
+        "porosity": st.get("porosity", 0.16)}
+with open(sys.argv[3], "w") as f:
+    f.write("# the calibration's final micro-parameters, rockcal run's default loading\n[specimen]\n")
+    for k, v in spec.items(): f.write(f"{k} = {float(v)!r}\n")
+    f.write("[flat_joint]\n")
+    f.write(f"E_star_GPa = {p['E_star_GPa']!r}\nstiffness_ratio = {p['k_star']!r}\n")
+    f.write(f"tensile_strength_MPa = {p['t_MPa']!r}\ncohesion_MPa = {p['c_MPa']!r}\n")
+    f.write(f"friction_angle_deg = {float(p['phi_b_deg'])!r}\nfriction = {float(p['friction'])!r}\n")
+    f.write(f"element_count = {int(p['element_count'])}\n")
+PY
+{
+  for ((s = first; s < first + n_ucs; ++s)); do echo "ucs $s"; done
+  for ((s = first; s < first + n_tension; ++s)); do echo "tension $s"; done
+} | xargs -P "$jobs" -L 1 sh -c '"$0" run --scene "$1/scene.toml" --test "$2" --seed "$3" --threads 1 \
+      --no-db --no-progress --json > "$1/$2_$3.json" 2>/dev/null || true' "$rockcal" "$work"
+python3 - "$rock" "$work" "$dir/fresh_check.json" <<'PY'
+import json, math, sys, tomllib, glob
+rock = tomllib.load(open(sys.argv[1], "rb"))
+t = rock["target"]
+target = {"UCS": t["ucs_MPa"], "TS": t["ts_MPa"], "E": t["E_GPa"], "nu": t["nu"]}
+allowed = {"UCS": 0.03, "TS": 0.03, "E": 0.02, "nu": 0.02}
+values = {k: [] for k in target}
+status = {}
+for f in sorted(glob.glob(sys.argv[2] + "/*_*.json")):
+    try: j = json.load(open(f))
+    except Exception: continue
+    for kind in ("ucs", "tension"):
+        if kind not in j: continue
+        r = j[kind]
+        status[r.get("status")] = status.get(r.get("status"), 0) + 1
+        if r.get("status") not in ("completed", "strain_limit"): continue
+        if kind == "ucs":
+            for k, name in (("UCS", "UCS_MPa"), ("E", "E_GPa"), ("nu", "nu")):
+                if name in r: values[k].append(r[name])
+        elif "TS_MPa" in r: values["TS"].append(r["TS_MPa"])
+T95 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262}
+out = {"rock": rock["rock"]["name"], "statuses": status, "properties": {}}
+ok = True
+print(f"fresh check of {rock['rock']['name']}: run statuses {status}")
+print("  property   target     fresh mean   n   std. error   95 % interval        rel. error  allowed  within")
+for k, v in values.items():
+    n = len(v)
+    if n < 2:
+        print(f"  {k:<4}  too few runs ({n})"); ok = False; continue
+    m = sum(v) / n
+    sd = math.sqrt(sum((x - m) ** 2 for x in v) / (n - 1))
+    se = sd / math.sqrt(n)
+    q = T95.get(n - 1, 1.96 + 2.372 / (n - 1))
+    err = m / target[k] - 1
+    within = abs(err) <= allowed[k]
+    ok = ok and within
+    out["properties"][k] = {"target": target[k], "mean": m, "n": n, "sd": sd, "standard_error": se,
+                            "ci95": [m - q * se, m + q * se], "relative_error": err,
+                            "allowed": allowed[k], "within": within, "values": v}
+    print(f"  {k:<4}  {target[k]:>9.4g}  {m:>10.4g}  {n:>4}  {100*se/m:9.2f} %   [{m-q*se:.4g}, {m+q*se:.4g}]"
+          f"  {100*err:+8.2f} %  {100*allowed[k]:5.0f} %   {'yes' if within else 'NO'}")
+out["all_within"] = ok
+json.dump(out, open(sys.argv[3], "w"), indent=2)
+print("all within" if ok else "NOT all within", "->", sys.argv[3])
+PY
