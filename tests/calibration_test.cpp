@@ -149,7 +149,8 @@ TEST(Calibration, TheCorrectionLandsWhereTheDemIsTwiceAsSensitive) {
   std::array<PopulationEstimate, 4> settled = estimate;
   settled[3].mean = target[3] * 1.008;
   const std::array<double, 4> aimed{1, 2, 3, 4};
-  EXPECT_DOUBLE_EQ(corrected_targets(target, now, settled, aimed, {0.02, 0.02, 0.02, 0.02})[3], 4.0);
+  EXPECT_DOUBLE_EQ(corrected_targets(target, now, settled, aimed, {0.02, 0.02, 0.02, 0.02})[3],
+                   4.0);
 }
 
 TEST(Calibration, PooledEstimateAtOneProposalIsTheStudentTMean) {

@@ -60,8 +60,8 @@ Verification run_batch_at(const CalibrationRequest& req, const regress::MicroPar
       run_batch(scenes, req.store_path, req.workers, label, !req.progress, study, tests);
   std::array<std::vector<double>, 4> values;
   std::string failures;
-  double seconds[2] = {0, 0};
-  int timed[2] = {0, 0};
+  double seconds[2] = {0, 0}, genesis = 0.0;
+  int timed[2] = {0, 0}, generated = 0;
   for (std::size_t j = 0; j < done.size(); ++j) {
     for (const LabRun& run : done[j].runs) {
       const bool ucs = run.kind == solver::LabTestKind::kUniaxialCompression;
@@ -70,8 +70,12 @@ Verification run_batch_at(const CalibrationRequest& req, const regress::MicroPar
                                 kind_name(run.kind), run.record.status, run.record.message);
         continue;
       }
-      seconds[ucs ? 0 : 1] += run.record.wall_seconds;
-      ++timed[ucs ? 0 : 1];
+      if (!run.reused) {
+        seconds[ucs ? 0 : 1] += run.record.wall_seconds;
+        ++timed[ucs ? 0 : 1];
+        genesis += stored_value(run.record, "genesis_seconds").value_or(0.0);
+        ++generated;
+      }
       const std::array<const char*, 4> names = {"UCS_MPa", "TS_MPa", "E_GPa", "nu"};
       for (int k = 0; k < 4; ++k) {
         if ((k == 1) == ucs) continue;  // TS from the tension test, the rest from UCS
@@ -92,6 +96,7 @@ Verification run_batch_at(const CalibrationRequest& req, const regress::MicroPar
   if (!v.complete) v.largest_error = std::numeric_limits<double>::infinity();
   if (timed[0] > 0) v.ucs_run_seconds = seconds[0] / timed[0];
   if (timed[1] > 0) v.tension_run_seconds = seconds[1] / timed[1];
+  if (generated > 0) v.genesis_seconds = genesis / generated;
   v.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return v;
 }
@@ -296,13 +301,18 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
   std::array<std::vector<Observation>, 4> observations;
   std::uint64_t next_seed = rock.first_seed;
   BatchPlan plan = minimum;
-  // Cost model of a batch: a UCS test takes `ucs_seconds` on one core, a tension test
-  // `tension_ratio` of that, and the worker pool keeps the cores busy.
-  double ucs_seconds = 0.0, tension_ratio = 1.0 / 6.0;
+  // Cost model of a batch in core-seconds: a UCS test, a tension test and a specimen's genesis
+  // (one per seed: a tension test on a seed of its own pays it alone; at w/d 45 it costs as much
+  // as the tension test) from the runs' own times, spread over the cores, times the ratio of the
+  // last batch's wall time to what the model said of it (packing losses, the odd UCS test).
+  double ucs_seconds = 0.0, tension_seconds = 0.0, genesis_seconds = 0.0, overhead = 1.0;
   const double workers = std::max(1, req.workers);
-  const auto cost = [&](const BatchPlan& p) {
-    return ucs_seconds * (p.ucs + tension_ratio * p.tension) / workers;
+  const auto raw_cost = [&](const BatchPlan& p) {
+    return (ucs_seconds * p.ucs + tension_seconds * p.tension +
+            genesis_seconds * std::max(p.ucs, p.tension)) /
+           workers;
   };
+  const auto cost = [&](const BatchPlan& p) { return overhead * raw_cost(p); };
   for (int it = 1;; ++it) {
     if (it > 1) {
       // (No clock before the first batch: under MPI its start is the workers' first collective.)
@@ -334,12 +344,12 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
     rep.ucs_tests += plan.ucs;
     rep.tension_tests += plan.tension;
     {
-      // The cost model from this batch: the tension/UCS ratio of the runs' own times, the scale
-      // from the batch's wall time.
-      if (v.ucs_run_seconds > 0 && v.tension_run_seconds > 0)
-        tension_ratio = std::clamp(v.tension_run_seconds / v.ucs_run_seconds, 0.02, 2.0);
-      const double units = plan.ucs + tension_ratio * plan.tension;
-      if (units > 0) ucs_seconds = v.wall_seconds * workers / units;
+      // The cost model from this batch (a kind the batch did not compute keeps its last value).
+      if (v.ucs_run_seconds > 0) ucs_seconds = v.ucs_run_seconds;
+      if (v.tension_run_seconds > 0) tension_seconds = v.tension_run_seconds;
+      if (v.genesis_seconds > 0) genesis_seconds = v.genesis_seconds;
+      const double raw = raw_cost(plan);
+      if (raw > 0) overhead = std::clamp(v.wall_seconds / raw, 1.0, 4.0);
     }
     rec.estimate = population_at(observations, predicted, target, tol);
     if (rec.prediction) {
@@ -441,8 +451,7 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
         "{} missed: {} (tolerance {:g} %) within the budget of {} runs / {:g} "
         "min; {}",
         kPropertyNames[worst], interval(worst), 100 * tol[worst], rock.budget_runs,
-        rock.budget_minutes,
-        spent);
+        rock.budget_minutes, spent);
   } else if (!last.estimate.all_pinned) {
     std::string which;
     for (int k = 0; k < 4; ++k)

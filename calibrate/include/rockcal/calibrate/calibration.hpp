@@ -51,6 +51,7 @@ struct Verification {
   std::string message;
   double wall_seconds = 0.0;
   double ucs_run_seconds = 0.0, tension_run_seconds = 0.0;  // mean time of one run of each
+  double genesis_seconds = 0.0;  // mean genesis time of a run's specimen (computed runs)
 };
 
 // The population estimate of the four properties at one proposal, and whether each is pinned
