@@ -5,6 +5,8 @@
 # tests and N_TENSION direct-tension tests (defaults 10 and 30), two at a time; prints per property
 # the fresh mean, its standard error and 95 % interval, the relative error from the target and
 # whether it is within 3 % (UCS, TS) or 2 % (E, nu); writes fresh_check.json beside the report.
+# Each run's curve and specimen VTK go to CALIBRATION_DIR/fresh/files_<test>_<seed>/ (for
+# scripts/tension_sections.py: where the tension specimens broke).
 # Usage: scripts/fresh_check.sh ROCK.toml CALIBRATION_DIR [N_UCS] [N_TENSION] [FIRST_SEED]
 set -euo pipefail
 rock=$1; dir=$2; n_ucs=${3:-10}; n_tension=${4:-30}; first=${5:-500001}
@@ -33,7 +35,8 @@ PY
   for ((s = first; s < first + n_ucs; ++s)); do echo "ucs $s"; done
   for ((s = first; s < first + n_tension; ++s)); do echo "tension $s"; done
 } | xargs -P "$jobs" -L 1 sh -c '"$0" run --scene "$1/scene.toml" --test "$2" --seed "$3" --threads 1 \
-      --no-db --no-progress --json > "$1/$2_$3.json" 2>/dev/null || true' "$rockcal" "$work"
+      --no-db --no-progress --json --out "$1/files_$2_$3" > "$1/$2_$3.json" 2>/dev/null || true' \
+      "$rockcal" "$work"
 python3 - "$rock" "$work" "$dir/fresh_check.json" <<'PY'
 import json, math, sys, tomllib, glob
 rock = tomllib.load(open(sys.argv[1], "rb"))

@@ -34,11 +34,11 @@ def read_vtk(path):
             lines = [(int(tok[i + 3 * k + 1]), int(tok[i + 3 * k + 2])) for k in range(n)]
             i += 3 * n; continue
         if t == "SCALARS" and tok[i + 1] == "radius":
-            i += 5
+            i += 6
             radius = [float(tok[i + k]) for k in range(len(pts))]
             i += len(pts); continue
         if t == "SCALARS" and tok[i + 1] == "bond_intact_percent":
-            i += 5
+            i += 6
             cells = [int(tok[i + k]) for k in range(len(pts) + len(lines))]
             intact = cells[len(pts):]
             i += len(cells); continue
@@ -83,15 +83,14 @@ def analyse(result_path, vtk_path, band):
     gfail = min(range(len(grid)), key=lambda g: abs(grid[g] - fail_y))
 
     def band_stats(yc):
-        inside = [i for i, y in enumerate(ys) if yc - band / 2 <= y <= yc + band / 2]
+        inside = {i for i, y in enumerate(ys) if yc - band / 2 <= y <= yc + band / 2}
         area = sum(math.pi * radius[i] ** 2 for i in inside)
-        xs = [pts[i][0] for i in range(len(pts))]
-        width = max(xs) - min(xs) + 2 * d / 2
-        coord = 2 * sum(1 for (a, b) in lines if a in set(inside) or b in set(inside)) / max(1, len(inside))
-        return 1 - area / (width * band), coord
+        xs = [p[0] for p in pts]
+        width = max(xs) - min(xs) + d
+        # Joints per grain of the band: each joint counts for each of its grains in the band.
+        ends = sum((a in inside) + (b in inside) for (a, b) in lines)
+        return 1 - area / (width * band), ends / max(1, len(inside))
     por_f, coord_f = band_stats(fail_y)
-    mid = y0 + 0.5 * height
-    por_all, coord_all = band_stats(mid) if False else (None, None)
     all_area = sum(math.pi * rr ** 2 for rr in radius)
     xs = [p[0] for p in pts]
     por_all = 1 - all_area / ((max(xs) - min(xs) + d) * height)
@@ -107,10 +106,44 @@ def analyse(result_path, vtk_path, band):
             "distance_to_grip_mm": 1e3 * min(fail_y - lo, hi - fail_y)}
 
 
+def draw_svg(vtk_path, row, path, title):
+    """The specimen as drawn in docs/specimens.md: grains as grey circles, broken flat joints as
+    red lines, the weakest section (blue) and the failure band (shaded)."""
+    pts, lines, radius, intact = read_vtk(vtk_path)
+    xs = [p[0] for p in pts]; ys = [p[1] for p in pts]
+    x0, y0 = min(xs) - max(radius), min(ys) - max(radius)
+    w, h = max(xs) + max(radius) - x0, max(ys) + max(radius) - y0
+    scale = 260.0 / w
+    W, H = w * scale, h * scale
+    X = lambda x: (x - x0) * scale
+    Y = lambda y: H - (y - y0) * scale
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W + 20:.0f}" height="{H + 40:.0f}" '
+           f'viewBox="-10 -30 {W + 20:.0f} {H + 40:.0f}" font-family="sans-serif" font-size="10">',
+           f'<text x="0" y="-16">{title}</text>',
+           f'<text x="0" y="-4">TS {row["TS_MPa"]:.2f} MPa, {row["broken_joints"]} broken joints</text>']
+    fb = row["failure_band_mm"] * 1e-3 + y0 + max(radius)
+    out.append(f'<rect x="0" y="{Y(fb + 0.003):.1f}" width="{W:.1f}" height="{0.006 * scale:.1f}" '
+               f'fill="#fdd" />')
+    for (x, y), r in zip(pts, radius):
+        out.append(f'<circle cx="{X(x):.1f}" cy="{Y(y):.1f}" r="{r * scale:.2f}" fill="none" '
+                   f'stroke="#bbb" stroke-width="0.3"/>')
+    for k, (a, b) in enumerate(lines):
+        if k < len(intact) and intact[k] < 100:
+            out.append(f'<line x1="{X(pts[a][0]):.1f}" y1="{Y(pts[a][1]):.1f}" x2="{X(pts[b][0]):.1f}" '
+                       f'y2="{Y(pts[b][1]):.1f}" stroke="#d00" stroke-width="1.5"/>')
+    ws = row["weakest_section_mm"] * 1e-3 + y0 + max(radius)
+    out.append(f'<line x1="0" y1="{Y(ws):.1f}" x2="{W:.1f}" y2="{Y(ws):.1f}" stroke="#06c" '
+               f'stroke-dasharray="4 2" stroke-width="1"/>')
+    out.append('</svg>')
+    open(path, "w").write("\n".join(out))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--band-mm", type=float, default=6.0)
     ap.add_argument("--json")
+    ap.add_argument("--svg", action="append", default=[],
+                    help="INDEX:FILE.svg: draw the INDEX-th specimen given (0-based)")
     ap.add_argument("pairs", nargs="+")
     a = ap.parse_args()
     rows = [analyse(*p.split(":"), a.band_mm * 1e-3) for p in a.pairs]
@@ -132,6 +165,11 @@ def main():
         print(f"{n} specimens: correlation of TS with the weakest section's ligament r = {rr:+.2f}; "
               f"failure band at the weakest section (within a band + one grain) in {at} of {n}")
     if a.json: json.dump(rows, open(a.json, "w"), indent=2)
+    for spec in a.svg:
+        index, path = spec.split(":", 1)
+        row = rows[int(index)]
+        vtk = a.pairs[int(index)].split(":")[1]
+        draw_svg(vtk, row, path, f"{row['result'].split('/')[-1]}: failure band (red), weakest section (blue)")
 
 
 if __name__ == "__main__":

@@ -169,9 +169,16 @@ TEST(Calibration, PooledEstimateAtOneProposalIsTheStudentTMean) {
   const int n = specimens_needed(0.10, 0.02, 2);
   EXPECT_GE(n, 97);
   EXPECT_LE(n, 100);
+  // Specimens carried from another proposal: more are needed than the plain COV says, since the
+  // slope's share of the error only dilutes.
+  PopulationEstimate carried = e;
+  carried.standard_error = 2 * e.standard_error;
+  EXPECT_GT(more_specimens_needed(carried, 0.05), more_specimens_needed(e, 0.05));
+  EXPECT_EQ(more_specimens_needed(e, 1.0), 0);
   // The plan asks for more of the test whose property is not pinned down.
   PopulationReport r;
   r.estimate[1].mean = 10, r.estimate[1].sd = 1.0;  // TS: 10 % scatter, on target
+  r.estimate[1].specimens = 12, r.estimate[1].standard_error = 1.0 / std::sqrt(12.0);
   for (int k : {0, 2, 3}) r.pinned[k] = true;
   const BatchPlan plan = plan_batch(r, {10, 12, 10, 10}, false, {0.02, 0.02, 0.02, 0.02}, {2, 6});
   EXPECT_EQ(plan.ucs, 2);

@@ -179,7 +179,10 @@ std::array<double, 4> corrected_targets(const std::array<double, 4>& target,
   for (int k = 0; k < 4; ++k) {
     const PopulationEstimate& e = estimate[k];
     if (!(e.mean > 0.0) || std::fabs(e.mean / target[k] - 1) <= 0.5 * tolerance[k]) continue;
-    const double b = std::clamp(e.slope, 0.5, 2.5);
+    // A slope below 1 would lengthen the step (1 / b > 1); noise in a weakly determined slope
+    // then makes the step overshoot (granite's nu: +2.4, +1.3, -2.3 % with b ~ 0.6), so a step
+    // is lengthened by at most 1.25.
+    const double b = std::clamp(e.slope, 0.8, 2.5);
     next[k] = predicted_now[k] * std::pow(target[k] / e.mean, 1.0 / b);
   }
   return next;
@@ -225,8 +228,8 @@ BatchPlan plan_batch(const PopulationReport& now, const std::array<int, 4>& spec
     // of it: an estimate near the edge is not chased to an interval of zero width).
     const double half =
         std::max(tolerance[k] - std::fabs(now.relative_error[k]), 0.25 * tolerance[k]);
-    const int needed = specimens_needed(now.estimate[k].cov(), half, 2);
-    const int more = std::max(0, needed - specimens[k]);
+    const int more = more_specimens_needed(now.estimate[k], half);
+    (void)specimens;
     if (k == 1)
       plan.tension = std::max(plan.tension, more);
     else

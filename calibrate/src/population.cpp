@@ -97,3 +97,31 @@ int specimens_needed(double cov, double half_width, int minimum) {
 }
 
 }  // namespace rockcal::calibrate
+
+namespace rockcal::calibrate {
+
+int more_specimens_needed(const PopulationEstimate& e, double half_width) {
+  if (!(e.mean > 0.0) || e.specimens < 2 || !(half_width > 0.0)) return 2;
+  const double n = e.specimens;
+  const double scatter2 = e.sd * e.sd;
+  // The slope's share of the squared standard error; m new specimens at the current proposal
+  // (carried nowhere) dilute it by (n / (n + m))^2 and the scatter's share by n / (n + m).
+  const double slope2 = std::max(0.0, e.standard_error * e.standard_error - scatter2 / n);
+  const auto half = [&](double m) {
+    const double se2 = scatter2 / (n + m) + slope2 * (n / (n + m)) * (n / (n + m));
+    return student_t95(int(n + m) - 1) * std::sqrt(se2) / e.mean;
+  };
+  if (half(0) <= half_width) return 0;
+  double lo = 0, hi = 1;
+  while (half(hi) > half_width) {
+    hi *= 2;
+    if (hi > 1e6) return 1000000;
+  }
+  while (hi - lo > 1) {
+    const double mid = std::floor(0.5 * (lo + hi));
+    (half(mid) > half_width ? lo : hi) = mid;
+  }
+  return int(hi);
+}
+
+}  // namespace rockcal::calibrate

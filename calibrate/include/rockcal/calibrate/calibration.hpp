@@ -144,7 +144,7 @@ Scene rock_scene(const Scene& base, const Rock& rock, const regress::MicroParame
 // enters every one) that moves the properties still missing by more than the step meant to fix
 // them (Transjurane sandstone: a -0.8 % nu correction moved k* +2.3 % and cancelled a -5 % step
 // in c). Any other property is aimed where the local model (population.hpp) puts the target:
-// u_next = u_now (target / estimate)^(1 / b), b its fitted slope kept within [0.5, 2.5]. With
+// u_next = u_now (target / estimate)^(1 / b), b its fitted slope kept within [0.8, 2.5]. With
 // b = 1 this is the ratio step (the relations corrected by the residual); where the proposals
 // have shown the DEM's own sensitivity (UCS at high cohesion: twice the relations') it is the
 // secant, fitted to every specimen instead of two means.

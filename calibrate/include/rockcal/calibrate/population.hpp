@@ -47,4 +47,10 @@ double student_t95(int dof);
 // `half_width` (relative to the mean), given its relative scatter `cov`; at least `minimum`.
 int specimens_needed(double cov, double half_width, int minimum);
 
+// How many more specimens, run at the current proposal, bring the estimate's 95 % interval to
+// half-width `half_width` (relative to the mean): they shrink the scatter's share of the error and
+// dilute the slope's share (the specimens carried from other proposals), so this is the count
+// the estimate itself needs, not the count a plain mean of its COV would need.
+int more_specimens_needed(const PopulationEstimate& estimate, double half_width);
+
 }  // namespace rockcal::calibrate
