@@ -29,7 +29,8 @@ Rock tiny_rock() {
 
 // The mean UCS, TS, E, nu the solver gives for `micro` on `count` seeds from `first`.
 regress::MacroProperties solver_mean(const Rock& rock, const regress::MicroParameters& micro,
-                                     std::uint64_t first, int count) {
+                                     std::uint64_t first, int count,
+                                     std::array<std::vector<double>, 4>* values = nullptr) {
   std::vector<Scene> scenes;
   for (int s = 0; s < count; ++s)
     scenes.push_back(rock_scene(Scene{}, rock, micro, first + std::uint64_t(s)));
@@ -40,6 +41,12 @@ regress::MacroProperties solver_mean(const Rock& rock, const regress::MicroParam
     m.E_GPa += *stored_value(sr.runs[0].record, "E_GPa") / double(done.size());
     m.nu += *stored_value(sr.runs[0].record, "nu") / double(done.size());
     m.ts_MPa += *stored_value(sr.runs[1].record, "TS_MPa") / double(done.size());
+    if (values) {
+      (*values)[0].push_back(*stored_value(sr.runs[0].record, "UCS_MPa"));
+      (*values)[1].push_back(*stored_value(sr.runs[1].record, "TS_MPa"));
+      (*values)[2].push_back(*stored_value(sr.runs[0].record, "E_GPa"));
+      (*values)[3].push_back(*stored_value(sr.runs[0].record, "nu"));
+    }
   }
   return m;
 }
@@ -75,11 +82,22 @@ TEST(Calibration, IntervalHoldsThePopulationMeanOfSpecimensItNeverRan) {
     seeds.insert(seeds.end(), it.verification.seeds.begin(), it.verification.seeds.end());
   std::sort(seeds.begin(), seeds.end());
   EXPECT_EQ(std::adjacent_find(seeds.begin(), seeds.end()), seeds.end());
-  const auto fresh = as_array(solver_mean(rock, rep.verification.micro, 8001, 20));
+  std::array<std::vector<double>, 4> fresh_values;
+  const auto fresh = as_array(solver_mean(rock, rep.verification.micro, 8001, 20, &fresh_values));
   for (int k = 0; k < 4; ++k) {
     const PopulationEstimate& e = rep.population.estimate[k];
-    EXPECT_GE(fresh[k], e.ci_low) << kPropertyNames[k];
-    EXPECT_LE(fresh[k], e.ci_high) << kPropertyNames[k];
+    // The 20-seed mean is itself an estimate of the population mean (its standard error is as
+    // large as the calibration's at w/d 8), so it must lie inside the calibration's interval
+    // widened by its own: the interval of the difference of the two means.
+    const PropertyStats f = property_stats(1.0, fresh_values[k]);
+    const double fresh_half = f.ci_high - f.mean;
+    const double half = std::hypot(e.ci_high - e.mean, fresh_half);
+    EXPECT_GE(fresh[k], e.mean - half) << kPropertyNames[k];
+    EXPECT_LE(fresh[k], e.mean + half) << kPropertyNames[k];
+    // Pinned down: the calibration's interval lies inside the tolerance band.
+    const double t = as_array(rock.target)[k];
+    EXPECT_GE(e.ci_low, t * (1 - rock.tolerance)) << kPropertyNames[k];
+    EXPECT_LE(e.ci_high, t * (1 + rock.tolerance)) << kPropertyNames[k];
     // The estimate pools every specimen of its test, and the interval is inside the tolerance.
     EXPECT_EQ(e.specimens, k == 1 ? rep.tension_tests : rep.ucs_tests) << kPropertyNames[k];
     EXPECT_TRUE(rep.population.pinned[k]) << kPropertyNames[k];

@@ -40,7 +40,7 @@ std::string utc_stamp() {
 Verification run_batch_at(const CalibrationRequest& req, const regress::MicroParameters& micro,
                           const BatchPlan& plan, std::uint64_t first_seed,
                           const std::array<double, 4>& predicted, const std::string& study,
-                          const std::string& label,
+                          const std::string& label, int batch,
                           std::array<std::vector<Observation>, 4>& observations) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = std::max(plan.ucs, plan.tension);
@@ -82,7 +82,7 @@ Verification run_batch_at(const CalibrationRequest& req, const regress::MicroPar
         const std::optional<double> value = stored_value(run.record, names[k]);
         if (!value || !std::isfinite(*value) || !(*value > 0.0)) continue;
         values[k].push_back(*value);
-        observations[k].push_back({predicted[k], *value});
+        observations[k].push_back({predicted[k], *value, batch});
       }
     }
   }
@@ -101,6 +101,26 @@ Verification run_batch_at(const CalibrationRequest& req, const regress::MicroPar
   return v;
 }
 
+// The estimate over the specimens of the last batches, from the suffix that gives the narrowest
+// interval: specimens carried from far proposals add the slope's uncertainty, and once enough
+// specimens ran near the current proposal they cost more precision than they bring.
+PopulationEstimate best_pool(const std::vector<Observation>& observations, double predicted) {
+  PopulationEstimate best = pooled_estimate(observations, predicted);
+  best.first_batch = observations.empty() ? 0 : observations.front().batch;
+  for (std::size_t i = 1; i < observations.size(); ++i) {
+    if (observations[i].batch == observations[i - 1].batch) continue;
+    const std::vector<Observation> suffix(observations.begin() + std::ptrdiff_t(i),
+                                          observations.end());
+    if (suffix.size() < 2) break;
+    PopulationEstimate e = pooled_estimate(suffix, predicted);
+    if (e.ci_high - e.ci_low < best.ci_high - best.ci_low) {
+      best = e;
+      best.first_batch = observations[i].batch;
+    }
+  }
+  return best;
+}
+
 PopulationReport population_at(const std::array<std::vector<Observation>, 4>& observations,
                                const std::array<double, 4>& predicted,
                                const std::array<double, 4>& target,
@@ -109,7 +129,7 @@ PopulationReport population_at(const std::array<std::vector<Observation>, 4>& ob
   r.target = target;
   r.within = r.all_pinned = true;
   for (int k = 0; k < 4; ++k) {
-    const PopulationEstimate& e = r.estimate[k] = pooled_estimate(observations[k], predicted[k]);
+    const PopulationEstimate& e = r.estimate[k] = best_pool(observations[k], predicted[k]);
     r.relative_error[k] = (e.mean - target[k]) / target[k];
     r.pinned[k] = e.specimens >= 2 && e.ci_low >= target[k] * (1 - tolerance[k]) &&
                   e.ci_high <= target[k] * (1 + tolerance[k]);
@@ -210,6 +230,13 @@ PropertyStats property_stats(double target, const std::vector<double>& values) {
   p.ci_low = p.mean - half;
   p.ci_high = p.mean + half;
   return p;
+}
+
+bool needs_correction(const PopulationReport& r, int k, double tolerance) {
+  const double err = std::fabs(r.relative_error[k]);
+  const PopulationEstimate& e = r.estimate[k];
+  const bool significant = !(e.ci_low <= r.target[k] && r.target[k] <= e.ci_high);
+  return err > tolerance || (err > 0.5 * tolerance && significant);
 }
 
 BatchPlan minimum_batch(const Rock& rock, int workers) {
@@ -340,7 +367,7 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
     const auto predicted = as_array(rec.predicted);
     if (it > 1) rec.prediction = population_at(observations, predicted, target, tol);
     rec.verification = run_batch_at(req, micro, plan, next_seed, predicted, study,
-                                    fmt::format("iteration {}", it), observations);
+                                    fmt::format("iteration {}", it), it, observations);
     const Verification& v = rec.verification;
     next_seed += std::uint64_t(std::max(plan.ucs, plan.tension));
     rep.runs += plan.ucs + plan.tension;
@@ -374,7 +401,7 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
     }
     bool correcting = false;
     for (int k = 0; k < 4; ++k)
-      correcting = correcting || std::fabs(rec.estimate.relative_error[k]) > 0.5 * tol[k];
+      correcting = correcting || needs_correction(rec.estimate, k, tol[k]);
     if (rec.estimate.all_pinned && rec.check_agrees) {
       rec.decision = "stop: every interval inside the tolerance, the fresh batch agreed";
     } else {
@@ -382,7 +409,11 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
       for (int k = 0; k < 4; ++k) specimens[k] = int(observations[k].size());
       const BatchPlan wanted = plan_batch(rec.estimate, specimens, false, tol, minimum);
       if (correcting) {
-        aimed = corrected_targets(target, predicted, rec.estimate.estimate, aimed, tol);
+        std::array<double, 4> next =
+            corrected_targets(target, predicted, rec.estimate.estimate, aimed, tol);
+        for (int k = 0; k < 4; ++k)
+          if (!needs_correction(rec.estimate, k, tol[k])) next[k] = aimed[k];
+        aimed = next;
         micro = regress::invert_nlopt(req.relations, from_array(aimed), rock.phi_b_deg).micro;
         // A small correction (every estimate within the tolerance) lands near: half of what the
         // estimate still needs goes to the new proposal, so that the accepted proposal's
@@ -543,6 +574,7 @@ nlohmann::json population_json(const PopulationReport& r) {
     j["specimens"][name] = e.specimens;
     j["slope"][name] = number_or_null(e.slope);
     j["slope_sd"][name] = number_or_null(e.slope_sd);
+    j["first_batch"][name] = e.first_batch;
     j["pinned"][name] = r.pinned[k];
   }
   j["within_tolerance"] = r.within;

@@ -157,6 +157,12 @@ std::array<double, 4> corrected_targets(const std::array<double, 4>& target,
 // Mean, COV, relative error and 95 % interval of the mean.
 PropertyStats property_stats(double target, const std::vector<double>& values);
 
+// Whether property k's proposal is corrected: its estimate is off by more than the tolerance, or
+// by more than half of it with the target outside its 95 % interval (a smaller, not significant
+// offset is left to more specimens: correcting on noise moves the proposal, and the specimens at
+// the old one then only count through the local model).
+bool needs_correction(const PopulationReport& r, int k, double tolerance);
+
 // How many UCS and tension tests the next batch runs: the minimum of the rock (realisations),
 // raised to what the estimate needs for every interval to fit inside the tolerance
 // (population.hpp, specimens_needed) when the properties are on target; the minimum after a

@@ -21,6 +21,7 @@ namespace rockcal::calibrate {
 struct Observation {
   double predicted = 0.0;  // what the relations predict at the specimen's proposal
   double measured = 0.0;   // what the specimen measured
+  int batch = 0;           // the batch it ran in (batches count up)
 };
 
 struct PopulationEstimate {
@@ -30,6 +31,7 @@ struct PopulationEstimate {
   double sd = 0.0;                     // specimen-to-specimen standard deviation (carried values)
   double ci_low = 0.0, ci_high = 0.0;  // 95 % interval of the mean (Student t, n - 1 dof)
   double slope = 1.0, slope_sd = 0.0;  // b and its posterior standard deviation
+  int first_batch = 0;                 // the pool: the specimens of this batch and later ones
   double cov() const { return mean != 0.0 ? sd / mean : 0.0; }
 };
 
