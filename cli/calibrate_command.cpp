@@ -216,12 +216,13 @@ int execute(const CalibrateArgs& a) {
     // and the held-out points: each batch's own mean at the time it ran, predicted before.
     std::vector<Series> plot;
     std::array<Series, 4> each, low, high, batch;
+    const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
     for (int k = 0; k < 4; ++k) {
       const std::string name = calibrate::kPropertyNames[k];
-      each[k] = {"error " + name, {}, {}, false};
-      low[k] = {name + " 95 % interval", {}, {}, false};
-      high[k] = {"", {}, {}, false};
-      batch[k] = {"held-out batch " + name, {}, {}, true};
+      each[k] = {"error " + name, {}, {}, false, colours[k]};
+      low[k] = {name + " 95 % interval", {}, {}, false, colours[k], true};
+      high[k] = {"", {}, {}, false, colours[k], true};
+      batch[k] = {"held-out batch " + name, {}, {}, true, colours[k]};
     }
     for (const auto& it : rep.history) {
       const auto& v = it.verification;
@@ -256,13 +257,16 @@ int execute(const CalibrateArgs& a) {
       plot.push_back({sign > 0 ? "tolerance +-" + rock.tolerance_text() : "",
                       {0.0, rep.wall_seconds},
                       {sign * 100 * rock.tolerance, sign * 100 * rock.tolerance},
-                      false});
+                      false,
+                      "#000000"});
     if (rock.ucs_tolerance)
       for (double sign : {1.0, -1.0})
         plot.push_back({sign > 0 ? "UCS tolerance" : "",
                         {0.0, rep.wall_seconds},
                         {sign * 100 * *rock.ucs_tolerance, sign * 100 * *rock.ucs_tolerance},
-                        false});
+                        false,
+                        colours[0],
+                        true});
     write_svg_plot(a.out + "/calibration_error_vs_time.svg", plot,
                    {"Calibration of " + rock.name +
                         ": population estimate's error (95 % interval) against run time",

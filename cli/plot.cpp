@@ -136,9 +136,10 @@ void write_svg_plot(const std::string& path, const std::vector<Series>& series,
   f << "<text x='" << L + (W - L - R) / 2 << "' y='" << H - 18 << "' text-anchor='middle'>"
     << escape(o.x_label) << "</text>\n<text transform='translate(20," << T + (H - T - B) / 2
     << ") rotate(-90)' text-anchor='middle'>" << escape(o.y_label) << "</text>\n";
+  int legend_row = 0;
   for (std::size_t k = 0; k < series.size(); ++k) {
     const Series& s = series[k];
-    const char* colour = kColours[k % 10];
+    const std::string colour = s.colour.empty() ? std::string(kColours[k % 10]) : s.colour;
     // A curve drawn exactly over an earlier one would hide it: dash it and say so in the legend.
     std::string label = s.label;
     bool covers = false;
@@ -155,20 +156,21 @@ void write_svg_plot(const std::string& path, const std::vector<Series>& series,
             << "'/>\n";
     } else {
       f << "<polyline fill='none' stroke='" << colour << "' stroke-width='1.6'"
-        << (covers ? " stroke-dasharray='6,4'" : "") << " points='";
+        << (covers || s.dashed ? " stroke-dasharray='6,4'" : "") << " points='";
       for (std::size_t i = 0; i < s.x.size(); ++i)
         if (std::isfinite(s.y[i]) && std::isfinite(tx(s.x[i])))
           f << px(s.x[i]) << ',' << py(s.y[i]) << ' ';
       f << "'/>\n";
     }
-    const double ly = T + 14 + 18 * double(k);
+    if (s.label.empty()) continue;  // drawn, not in the legend (a band's second edge)
+    const double ly = T + 14 + 18 * double(legend_row++);
     if (s.markers)
       f << "<circle cx='" << W - R + 22 << "' cy='" << ly - 4 << "' r='3' fill='" << colour
         << "'/>";
     else
       f << "<line x1='" << W - R + 12 << "' y1='" << ly - 4 << "' x2='" << W - R + 32 << "' y2='"
         << ly - 4 << "' stroke='" << colour << "' stroke-width='3'"
-        << (covers ? " stroke-dasharray='6,4'" : "") << "/>";
+        << (covers || s.dashed ? " stroke-dasharray='6,4'" : "") << "/>";
     f << "<text x='" << W - R + 38 << "' y='" << ly << "'>" << escape(label) << "</text>\n";
   }
   f << "</svg>\n";
