@@ -27,6 +27,16 @@ Rock tiny_rock() {
   return r;
 }
 
+// A calibration of `rock` with the thesis' relations on the 2-worker pool, quiet, no store.
+CalibrationRequest tiny_request(const Rock& rock) {
+  CalibrationRequest req;
+  req.rock = rock;
+  req.relations = regress::paper_relations();
+  req.workers = 2;
+  req.progress = false;
+  return req;
+}
+
 // The mean UCS, TS, E, nu the solver gives for `micro` on `count` seeds from `first`.
 regress::MacroProperties solver_mean(const Rock& rock, const regress::MicroParameters& micro,
                                      std::uint64_t first, int count,
@@ -64,11 +74,7 @@ TEST(Calibration, IntervalHoldsThePopulationMeanOfSpecimensItNeverRan) {
   rock.budget_runs = 400;
   const regress::MicroParameters truth{3.0, 30.0, 10.0, 40.0};
   rock.target = solver_mean(rock, truth, 7001, 12);
-  CalibrationRequest req;
-  req.rock = rock;
-  req.relations = regress::paper_relations();
-  req.workers = 2;
-  req.progress = false;
+  CalibrationRequest req = tiny_request(rock);
   const rockcal::testing::TemporaryStore store_file("calibration");
   const std::string& db = store_file.path();
   req.store_path = db;
@@ -125,11 +131,7 @@ TEST(Calibration, ABudgetThatCannotPinAPropertyDownSaysSo) {
   rock.width_over_d = 10;
   rock.budget_runs = 8;  // one batch: 2 UCS + 6 tension tests
   rock.target = solver_mean(rock, {3.0, 30.0, 10.0, 40.0}, 7001, 6);
-  CalibrationRequest req;
-  req.rock = rock;
-  req.relations = regress::paper_relations();
-  req.workers = 2;
-  req.progress = false;
+  CalibrationRequest req = tiny_request(rock);
   const CalibrationReport rep = calibrate_rock(req);
   EXPECT_EQ(rep.status, "not_pinned_down") << rep.message;
   EXPECT_EQ(rep.history.size(), 1u);
@@ -198,10 +200,10 @@ TEST(Calibration, PooledEstimateAtOneProposalIsTheStudentTMean) {
   r.estimate[1].mean = 10, r.estimate[1].sd = 1.0;  // TS: 10 % scatter, on target
   r.estimate[1].specimens = 12, r.estimate[1].standard_error = 1.0 / std::sqrt(12.0);
   for (int k : {0, 2, 3}) r.pinned[k] = true;
-  const BatchPlan plan = plan_batch(r, {10, 12, 10, 10}, false, {0.02, 0.02, 0.02, 0.02}, {2, 6});
+  const BatchPlan plan = plan_batch(r, false, {0.02, 0.02, 0.02, 0.02}, {2, 6});
   EXPECT_EQ(plan.ucs, 2);
   EXPECT_GE(plan.tension, 80);
-  EXPECT_EQ(plan_batch(r, {10, 12, 10, 10}, true, {0.02, 0.02, 0.02, 0.02}, {2, 6}).tension, 6);
+  EXPECT_EQ(plan_batch(r, true, {0.02, 0.02, 0.02, 0.02}, {2, 6}).tension, 6);
 }
 
 TEST(Calibration, UnreachableTargetStopsBeforeAnyRun) {
@@ -223,11 +225,7 @@ TEST(Calibration, AnEstimateOffTheTargetIsNotMet) {
   rock.target = {60.0, 5.0, 20.0, 0.2};
   rock.tolerance = 1e-4;  // unreachable precision
   rock.budget_runs = 8;   // one batch
-  CalibrationRequest req;
-  req.rock = rock;
-  req.relations = regress::paper_relations();
-  req.workers = 2;
-  req.progress = false;
+  CalibrationRequest req = tiny_request(rock);
   const CalibrationReport rep = calibrate_rock(req);
   EXPECT_EQ(rep.status, "tolerance_not_met");
   EXPECT_EQ(rep.history.size(), 1u);

@@ -244,9 +244,8 @@ BatchPlan minimum_batch(const Rock& rock, int workers) {
   return {ucs, 3 * ucs};
 }
 
-BatchPlan plan_batch(const PopulationReport& now, const std::array<int, 4>& specimens,
-                     bool correcting, const std::array<double, 4>& tolerance,
-                     const BatchPlan& minimum) {
+BatchPlan plan_batch(const PopulationReport& now, bool correcting,
+                     const std::array<double, 4>& tolerance, const BatchPlan& minimum) {
   if (correcting) return minimum;
   BatchPlan plan = minimum;
   for (int k = 0; k < 4; ++k) {
@@ -256,7 +255,6 @@ BatchPlan plan_batch(const PopulationReport& now, const std::array<int, 4>& spec
     const double half =
         std::max(tolerance[k] - std::fabs(now.relative_error[k]), 0.25 * tolerance[k]);
     const int more = more_specimens_needed(now.estimate[k], half);
-    (void)specimens;
     if (k == 1)
       plan.tension = std::max(plan.tension, more);
     else
@@ -405,9 +403,7 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
     if (rec.estimate.all_pinned && rec.check_agrees) {
       rec.decision = "stop: every interval inside the tolerance, the fresh batch agreed";
     } else {
-      std::array<int, 4> specimens{};
-      for (int k = 0; k < 4; ++k) specimens[k] = int(observations[k].size());
-      const BatchPlan wanted = plan_batch(rec.estimate, specimens, false, tol, minimum);
+      const BatchPlan wanted = plan_batch(rec.estimate, false, tol, minimum);
       if (correcting) {
         std::array<double, 4> next =
             corrected_targets(target, predicted, rec.estimate.estimate, aimed, tol);

@@ -165,14 +165,13 @@ bool needs_correction(const PopulationReport& r, int k, double tolerance);
 
 // How many UCS and tension tests the next batch runs: the minimum of the rock (realisations),
 // raised to what the estimate needs for every interval to fit inside the tolerance
-// (population.hpp, specimens_needed) when the properties are on target; the minimum after a
+// (population.hpp, more_specimens_needed) when the properties are on target; the minimum after a
 // correction, whose new proposal must first be seen.
 struct BatchPlan {
   int ucs = 0, tension = 0;
 };
-BatchPlan plan_batch(const PopulationReport& now, const std::array<int, 4>& specimens,
-                     bool correcting, const std::array<double, 4>& tolerance,
-                     const BatchPlan& minimum);
+BatchPlan plan_batch(const PopulationReport& now, bool correcting,
+                     const std::array<double, 4>& tolerance, const BatchPlan& minimum);
 // The minimum batch of a rock: `realisations` UCS tests (auto: one per core, at least 2), and
 // three times as many tension tests (one costs about a sixth of a UCS test).
 BatchPlan minimum_batch(const Rock& rock, int workers);
