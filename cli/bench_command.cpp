@@ -53,7 +53,7 @@ int execute(const BenchArgs& a) {
         fmt::format("--wd = {} is outside the allowed range [2, 500]", a.width_over_d));
   Scene scene = a.scene_path.empty() ? Scene{} : read_scene(a.scene_path);
   scene.specimen.width_over_d = a.width_over_d;
-  prepare_output_dir("--csv-dir", a.csv_dir);
+  check_output_dir("--csv-dir", a.csv_dir);
   validate_scene(scene);
   const auto g0 = std::chrono::steady_clock::now();
   const solver::Specimen sp =
@@ -79,10 +79,11 @@ int execute(const BenchArgs& a) {
   }
   char host[256] = "unknown";
   gethostname(host, sizeof host);
-  std::filesystem::create_directories(a.csv_dir);
+  make_output_dir(a.csv_dir);
   const std::string csv = a.csv_dir + "/" + host + ".csv";
   const bool fresh = !std::filesystem::exists(csv);
   std::ofstream out(csv, std::ios::app);
+  if (!out) throw OutputError("cannot append to " + csv);
   if (fresh)
     out << "date,version,repeats,width_over_d,particles,threads,particle_steps_per_s,speedup_vs_1,"
            "contacts_per_particle,steps,test_seconds,genesis_seconds,UCS_MPa\n";
@@ -103,6 +104,8 @@ int execute(const BenchArgs& a) {
         << r.contacts_per_particle << ',' << r.steps << ',' << r.wall_seconds << ',' << genesis
         << ',' << r.peak_stress / 1e6 << '\n';
   }
+  out.close();
+  if (out.fail()) throw OutputError("appending to " + csv + " failed (disk full or I/O error)");
   std::cout << "bench: results appended to " << csv << "\n";
   return 0;
 }

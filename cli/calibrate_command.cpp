@@ -154,7 +154,12 @@ int execute(const CalibrateArgs& a) {
   calibrate::Cluster& cluster = calibrate::Cluster::get();
   cluster.expect_batch();
   const bool coordinator = cluster.coordinator();
-  if (coordinator) prepare_output_dir("--out", a.out);
+  // The report's files are checked now (an immutable calibration.json is refused before any run)
+  // and the folder is made only when the report is written.
+  if (coordinator)
+    check_output_dir(
+        "--out", a.out,
+        {"calibration.json", "calibration_history.csv", "calibration_error_vs_time.svg"});
   req.store_path = a.no_db ? std::string() : (a.db.empty() ? db::RunStore::default_path() : a.db);
   if (!req.store_path.empty() && coordinator) db::RunStore check_store(req.store_path);
   req.workers = a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));
@@ -203,9 +208,9 @@ int execute(const CalibrateArgs& a) {
   if (!coordinator) return exit_code(rep.status);
   const std::string json = calibrate::report_json(req, rep);
   // An unreachable target ran nothing: it is reported on stdout and leaves --out as it was.
-  if (rep.status != "unreachable") std::ofstream(a.out + "/calibration.json") << json << "\n";
+  if (rep.status != "unreachable") write_output_file(a.out + "/calibration.json", json + "\n");
   if (!rep.history.empty()) {
-    std::ofstream csv(a.out + "/calibration_history.csv");
+    OutputFile csv(a.out + "/calibration_history.csv");
     csv << "iteration,ucs_tests,tension_tests,cumulative_runs,cumulative_wall_seconds,"
            "largest_error,k_star,E_star_GPa,t_MPa,c_MPa";
     for (const char* name : calibrate::kPropertyNames)

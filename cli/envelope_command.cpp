@@ -71,7 +71,7 @@ int execute(const EnvelopeArgs& a) {
     throw InputError(fmt::format("--t = {} is outside the allowed range (0, 10000] MPa", a.t_MPa));
   if (a.jobs < 0 || a.jobs > 1024) throw InputError("--jobs must be in [0, 1024]");
   Scene base = a.scene_path.empty() ? Scene{} : read_scene(a.scene_path);
-  prepare_output_dir("--out", a.out_dir);
+  check_output_dir("--out", a.out_dir);
   base.specimen.width_over_d = a.width_over_d;
   base.flat_joint.E_star = a.E_star_GPa * 1e9;
   base.flat_joint.tensile_strength = a.t_MPa * 1e6;
@@ -115,7 +115,7 @@ int execute(const EnvelopeArgs& a) {
     points[j].status = status;
   }
 
-  std::ofstream csv(a.out_dir + "/envelope.csv");
+  OutputFile csv(a.out_dir + "/envelope.csv");
   csv << "k_star,c_over_t,phi_b_deg,seed,UCS_MPa,TS_MPa,E_GPa,nu,UCS_over_TS,E_over_E_star,"
          "TS_over_t,status\n";
   nlohmann::json report;
@@ -160,7 +160,7 @@ int execute(const EnvelopeArgs& a) {
   for (int k = 0; k < 3; ++k)
     report["range"][names[k]] = {std::isfinite(lo[k]) ? nlohmann::json(lo[k]) : nullptr,
                                  std::isfinite(hi[k]) ? nlohmann::json(hi[k]) : nullptr};
-  std::ofstream(a.out_dir + "/envelope.json") << report.dump(2) << "\n";
+  write_output_file(a.out_dir + "/envelope.json", report.dump(2) + "\n");
   std::vector<Series> ratio_plot;
   for (auto& [key, s] : ratio_curves) {
     // Seeds of one c/t are averaged into one point per c/t.

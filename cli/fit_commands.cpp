@@ -156,8 +156,8 @@ void run_fit(const FitArgs& a) {
   std::optional<db::RunStore> store;  // opened (and checked) before anything is written
   if (!a.db.empty() || !a.study.empty())
     store.emplace(a.db.empty() ? db::RunStore::default_path() : a.db);
-  prepare_output_dir("--out", a.out);
-  std::ofstream res(a.out + "/fit_residuals.csv");
+  check_output_dir("--out", a.out);
+  OutputFile res(a.out + "/fit_residuals.csv");
   res << "observed,predicted,residual\n";
   for (std::size_t i = 0; i < data.y.size(); ++i)
     res << data.y[i] << ',' << r.predicted[i] << ',' << r.residuals[i] << '\n';

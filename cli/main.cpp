@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "output_dir.hpp"
 #include "rockcal/calibrate/cluster.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "scene_file.hpp"
@@ -101,6 +102,9 @@ int run_cli(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "rockcal: invalid input: " << e.what() << "\n";
     return 3;
+  } catch (const rockcal::cli::OutputError& e) {
+    std::cerr << "rockcal: output not written: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "rockcal: error: " << e.what() << "\n";
     return 1;

@@ -29,7 +29,10 @@ struct Output {
     cmd->add_flag("--json", json, "print the result as JSON");
   }
   // Called once every flag has been checked, so a refused input leaves nothing behind.
-  void prepare() const { prepare_output_dir("--out", dir); }
+  void prepare() const {
+    check_output_dir("--out", dir);
+    make_output_dir(dir);
+  }
   std::string file(const std::string& name) const { return dir + "/" + name; }
 };
 
@@ -70,7 +73,7 @@ void run_jaeger(const JaegerArgs& a) {
     return std::fmin(regress::jaeger_joint_sigma1(a.sigma3, beta_deg * kDeg, joint), intact);
   };
   nlohmann::json rows = nlohmann::json::array();
-  std::ofstream csv(a.out.file("jaeger.csv"));
+  OutputFile csv(a.out.file("jaeger.csv"));
   csv << "beta_deg,sigma1_MPa,normalised_ucs\n";
   if (!a.out.json) std::cout << " beta [deg]   sigma_1 [MPa]   sigma_1/sigma_us\n";
   for (double b = 0; b <= 90.0 + 1e-9; b += a.step) {
@@ -158,7 +161,7 @@ void run_damage(const DamageArgs& a) {
     top = std::max(top, params.back().failure_strain);
   }
   const double max_strain = a.max_strain > 0 ? a.max_strain : 2.5 * top;
-  std::ofstream csv(a.out.file("damage.csv"));
+  OutputFile csv(a.out.file("damage.csv"));
   csv << "beta_deg,strain,stress_MPa,damage,damage_rate\n";
   std::vector<Series> stress, damage, rate;
   nlohmann::json rows = nlohmann::json::array();
@@ -238,7 +241,7 @@ void run_dynamic(const DynamicArgs& a) {
   a.out.prepare();
   const regress::DynamicLaw intact{a.A, a.B, a.C, a.reference};
   const regress::Joint joint{a.cj, a.phij * kDeg};
-  std::ofstream csv(a.out.file("dynamic.csv"));
+  OutputFile csv(a.out.file("dynamic.csv"));
   csv << "beta_deg,strain_rate,normalised_ucs\n";
   std::vector<Series> series;
   nlohmann::json rows = nlohmann::json::array();

@@ -1,21 +1,60 @@
-// Output folders are made (or refused) before any work or any store file is touched, so a bad
-// --out costs nothing and leaves nothing behind.
+// Output folders and files. An --out is checked before any work and created only when there is
+// something to write into it, so a refusal (bad input, a bad store, an unreachable target) costs
+// nothing and leaves nothing behind; every write is checked, so "wrote X" means X was written.
 #pragma once
 
-#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <stdexcept>
 #include <string>
-#include <system_error>
-
-#include "scene_file.hpp"
 
 namespace rockcal::cli {
 
-inline void prepare_output_dir(const std::string& flag, const std::string& path) {
-  std::error_code ec;
-  std::filesystem::create_directories(path, ec);
-  if (ec || !std::filesystem::is_directory(path))
-    throw InputError(flag + " " + path + ": cannot create the output folder (" +
-                     (ec ? ec.message() : std::string("not a folder")) + ")");
-}
+// A file that could not be written after the work was done (disk full, a file made immutable
+// meanwhile): exit 1, naming the file.
+struct OutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Refuses (InputError, exit 3) an output folder the command could not write: an empty path, a
+// path that is a file, a folder (or, when it does not exist yet, its nearest existing parent)
+// that is not writable, or one of `files` that exists in it and cannot be overwritten. Creates
+// nothing.
+void check_output_dir(const std::string& flag, const std::string& path,
+                      std::initializer_list<const char*> files = {});
+
+// The same for an output file: its folder must be creatable and the file, if present, writable.
+void check_output_file(const std::string& flag, const std::string& path);
+
+// Creates the folder and its parents, if missing; OutputError when that fails.
+void make_output_dir(const std::string& path);
+
+// A file written through a stream and checked when closed: OutputError names the file if any
+// write failed. Its folder is created when missing. The destructor closes and checks too (and
+// throws, unless an exception is already on its way), so no write goes unchecked.
+class OutputFile {
+ public:
+  explicit OutputFile(const std::string& path);
+  ~OutputFile() noexcept(false);
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+  template <class T>
+  OutputFile& operator<<(const T& value) {
+    stream_ << value;
+    return *this;
+  }
+  std::ostream& stream() { return stream_; }
+  std::streamsize precision(std::streamsize digits) { return stream_.precision(digits); }
+  void close();
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::ofstream stream_;
+  bool closed_ = false;
+};
+
+// The whole text to path, checked.
+void write_output_file(const std::string& path, const std::string& text);
 
 }  // namespace rockcal::cli

@@ -67,7 +67,7 @@ int execute(const ParityArgs& a) {
     throw InputError(
         fmt::format("--quick-wd = {} is outside the allowed range [2, 500]", a.quick_width_over_d));
   std::vector<ParityCase> cases = read_parity_cases(a.cases_path);
-  prepare_output_dir("--out", a.out_dir);
+  check_output_dir("--out", a.out_dir);
   for (ParityCase& c : cases) {
     if (a.quick) c.scene.specimen.width_over_d = a.quick_width_over_d;
     validate_scene(c.scene);
@@ -98,7 +98,7 @@ int execute(const ParityArgs& a) {
   report["quick"] = a.quick;
   report["code_version"] = ROCKCAL_VERSION;
   report["wall_seconds"] = total_seconds;
-  std::ofstream csv(a.out_dir + "/parity.csv");
+  OutputFile csv(a.out_dir + "/parity.csv");
   csv << "case,width_over_d,property,pfc2d,rockcal_mean,rockcal_cov,relative_error,runs,"
          "compute_seconds\n";
   std::vector<Series> plot(kPropertyCount);
@@ -179,7 +179,7 @@ int execute(const ParityArgs& a) {
   write_svg_plot(a.out_dir + "/parity.svg", plot,
                  {"rockcal vs PFC2D (thesis): relative error of the mean", "case (" + names + ")",
                   "(rockcal - PFC2D) / PFC2D [%]", false});
-  std::ofstream(a.out_dir + "/parity.json") << report.dump(2) << "\n";
+  write_output_file(a.out_dir + "/parity.json", report.dump(2) + "\n");
   if (a.json) {
     std::cout << report.dump(2) << "\n";
   } else {

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "output_dir.hpp"
+
 namespace rockcal::cli {
 namespace {
 
@@ -22,6 +24,8 @@ std::string escape(const std::string& t) {
       out += "&gt;";
     else if (c == '&')
       out += "&amp;";
+    else if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n')
+      out += '?';  // a control character is not allowed anywhere in XML 1.0
     else
       out += c;
   }
@@ -95,8 +99,8 @@ bool same_curve(const Series& a, const Series& b) {
 
 void write_svg_plot(const std::string& path, const std::vector<Series>& series,
                     const PlotOptions& o) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path);
+  OutputFile file(path);
+  std::ostream& f = file.stream();
   // Title on top, y label turned along the axis, legend on the right: nothing overlaps.
   const double W = 800, H = 500, L = 90, R = 250, T = 50, B = 60;
   double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
@@ -174,6 +178,7 @@ void write_svg_plot(const std::string& path, const std::vector<Series>& series,
     f << "<text x='" << W - R + 38 << "' y='" << ly << "'>" << escape(label) << "</text>\n";
   }
   f << "</svg>\n";
+  file.close();
 }
 
 }  // namespace rockcal::cli

@@ -72,7 +72,22 @@ void check_relations(const RegressArgs& a, const Relation (&rel)[4], int lab_val
                                          above));
 }
 
-void execute(const RegressArgs& a) {
+// --out names the coefficients file; an existing folder (or a path ending in /) gets
+// coefficients.toml inside it. The plots go beside the file.
+std::string coefficients_path(const std::string& out) {
+  if (out.empty()) throw InputError("--out is empty: give the coefficients file to write");
+  std::error_code ec;
+  if (out.back() == '/' || std::filesystem::is_directory(out, ec))
+    return (std::filesystem::path(out) / "coefficients.toml").string();
+  return out;
+}
+
+void execute(const RegressArgs& given) {
+  RegressArgs a = given;
+  if (a.check.empty()) {
+    a.out = coefficients_path(a.out);
+    check_output_file("--out", a.out);  // before the store is read or anything is fitted
+  }
   const OpenStudy study = open_study(a.db, a.study);
   db::RunStore& store = *study.store;
   const std::string& path = study.path;
@@ -123,8 +138,8 @@ void execute(const RegressArgs& a) {
     }
   }
   const std::filesystem::path out(a.out);
-  prepare_output_dir("--out", out.has_parent_path() ? out.parent_path().string() : ".");
-  std::ofstream f(a.out);
+  OutputFile file(a.out);
+  std::ostream& f = file.stream();
   f.precision(8);
   f << "# rockcal's micro-macro relations, fitted by `rockcal regress` to its own runs.\n"
     << "# Units inside the relations: E* in GPa, c and t in MPa.\n"
@@ -174,7 +189,9 @@ void execute(const RegressArgs& a) {
     store.save_regression({0, r.model, "study " + a.study, r.fit.coefficients,
                            r.fit.standard_errors, r.fit.r2, r.fit.aarep, r.fit.observations});
   }
-  std::cout << "wrote " << a.out << " (use it with --coefficients) and regress_*.svg\n";
+  file.close();
+  std::cout << "wrote " << a.out << " (use it with --coefficients) and "
+            << (out.parent_path() / "regress_*.svg").string() << "\n";
 }
 
 }  // namespace
@@ -186,7 +203,8 @@ void add_regress_command(CLI::App& app) {
   c->add_option("--study", a->study, "stored study (e.g. from rockcal sweep design)")->required();
   c->add_option("--db", a->db, "run store (default $ROCKCAL_DB or ./rockcal.db)");
   c->add_option("--out", a->out,
-                "coefficients file to write (default out/regress/coefficients.toml)");
+                "coefficients file to write (default out/regress/coefficients.toml); an existing "
+                "folder gets coefficients.toml inside it; the plots go beside the file");
   c->add_option("--check", a->check,
                 "instead of fitting: how well this coefficients file predicts the study's runs, "
                 "against the AAREP it reports (e.g. a fresh design: sweep design --design-seed 2)")

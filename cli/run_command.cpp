@@ -45,8 +45,7 @@ void write_curve(const db::RunRecord& rec, const std::string& stem) {
   for (const db::Curve& c : rec.curves) {
     if (c.name != "stress_strain" || c.columns.size() < 4) continue;
     const std::size_t width = c.columns.size();
-    std::ofstream csv(stem + "_curve.csv");
-    csv.precision(10);
+    OutputFile csv(stem + "_curve.csv");
     for (std::size_t k = 0; k < width; ++k) csv << (k ? "," : "") << c.columns[k];
     csv << '\n';
     Series s{rec.kind == "ucs" ? "UCS test" : "direct tension", {}, {}};
@@ -56,6 +55,7 @@ void write_curve(const db::RunRecord& rec, const std::string& stem) {
       s.x.push_back(100 * c.values[i + 1]);
       s.y.push_back(c.values[i + 2]);
     }
+    csv.close();
     write_svg_plot(stem + "_curve.svg", {s},
                    {std::string(rec.kind == "ucs" ? "Uniaxial compression" : "Direct tension") +
                         " (2D, unit depth)",
@@ -97,7 +97,7 @@ int execute(const RunArgs& a) {
   if (test == "ucs" || test == "both") kinds.push_back(solver::LabTestKind::kUniaxialCompression);
   if (test == "tension" || test == "both") kinds.push_back(solver::LabTestKind::kDirectTension);
 
-  prepare_output_dir("--out", a.out_dir);
+  check_output_dir("--out", a.out_dir);
   std::optional<db::RunStore> store;
   if (!a.no_db) store.emplace(a.db.empty() ? db::RunStore::default_path() : a.db);
   const std::string base =
@@ -157,6 +157,7 @@ int execute(const RunArgs& a) {
       rc = 2;
       continue;
     }
+    make_output_dir(a.out_dir);  // made only once there is something to write
     write_curve(rec, stem);
     const std::string vtk = stem + "_specimen.vtk";
     if (!run.fresh && !std::filesystem::exists(vtk)) {
@@ -248,7 +249,7 @@ int execute(const RunArgs& a) {
         any.value("particles", 0.0), any.value("flat_joints", 0.0), any.value("porosity", 0.0),
         any.value("coordination_number", 0.0));
   }
-  std::ofstream(a.out_dir + "/" + base + "_result.json") << report.dump(2) << "\n";
+  write_output_file(a.out_dir + "/" + base + "_result.json", report.dump(2) + "\n");
   return rc;
 }
 

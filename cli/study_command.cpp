@@ -61,7 +61,7 @@ void execute(const CostArgs& a) {
   validate_scene(base);
   calibrate::Cluster& cluster = calibrate::Cluster::get();
   cluster.expect_batch();
-  if (cluster.coordinator()) prepare_output_dir("--out", a.out);
+  if (cluster.coordinator()) check_output_dir("--out", a.out);
   const std::string store_path =
       a.no_db ? std::string() : (a.db.empty() ? db::RunStore::default_path() : a.db);
   const int workers = a.jobs > 0 ? a.jobs : int(std::max(1u, std::thread::hardware_concurrency()));
@@ -76,7 +76,7 @@ void execute(const CostArgs& a) {
                         {"scene", base.source},
                         {"width_over_d", a.width_over_d},
                         {"store", store_path}};
-  std::ofstream csv(a.out + "/cost.csv");
+  OutputFile csv(a.out + "/cost.csv");
   csv.precision(10);
   csv << "knob,value,reference,realisations,lab_values,runs,UCS_MPa,TS_MPa,E_GPa,nu,UCS_dev_pct,"
          "TS_dev_pct,E_dev_pct,nu_dev_pct,max_abs_dev_pct,cpu_seconds,note\n";
@@ -135,7 +135,7 @@ void execute(const CostArgs& a) {
   write_svg_plot(a.out + "/cost.svg", series,
                  {"Largest deviation of UCS, TS, E, nu from the most accurate setting",
                   "CPU time of the setting's runs [s]", "largest |deviation| [%]", true});
-  std::ofstream(a.out + "/cost.json") << report.dump(2) << "\n";
+  write_output_file(a.out + "/cost.json", report.dump(2) + "\n");
   if (a.json)
     std::cout << report.dump(2) << "\n";
   else

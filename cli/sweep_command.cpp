@@ -68,7 +68,7 @@ std::vector<std::array<Summary, 4>> per_point(const std::vector<StudyPoint>& poi
 
 void write_rows(const std::string& path, const std::vector<StudyPoint>& points,
                 const std::vector<StudyRow>& rows) {
-  std::ofstream csv(path);
+  OutputFile csv(path);
   csv.precision(10);
   for (const auto& [name, _] : points.front().parameters) csv << name << ',';
   csv << "seed,ucs_status,tension_status,UCS_MPa,TS_MPa,E_GPa,nu\n";
@@ -121,7 +121,7 @@ int execute(const SweepArgs& a) {
   // the store, the others only compute runs (calibrate/cluster.hpp).
   calibrate::Cluster& cluster = calibrate::Cluster::get();
   cluster.expect_batch();
-  if (cluster.coordinator()) prepare_output_dir("--out", out);
+  if (cluster.coordinator()) check_output_dir("--out", out);
   const std::string store_path =
       a.no_db ? std::string() : (a.db.empty() ? db::RunStore::default_path() : a.db);
   const int workers = a.jobs > 0 ? a.jobs : int(std::max(1u, std::thread::hardware_concurrency()));
@@ -145,7 +145,7 @@ int execute(const SweepArgs& a) {
                         {"runs_not_lab_values", failed},
                         {"mpi_ranks", cluster.size()}};
   {
-    std::ofstream csv(out + "/" + a.kind + "_summary.csv");
+    OutputFile csv(out + "/" + a.kind + "_summary.csv");
     for (const auto& [n, _] : points.front().parameters) csv << n << ',';
     csv << "UCS_MPa_mean,UCS_MPa_cov,TS_MPa_mean,TS_MPa_cov,E_GPa_mean,E_GPa_cov,nu_mean,nu_cov,"
            "realisations\n";
@@ -169,7 +169,7 @@ int execute(const SweepArgs& a) {
     if (!a.json)
       std::cout << "COV (%) of the mean over each sweep (thesis Table 3.5)\n  swept          E     "
                    " nu     UCS      TS\n";
-    std::ofstream csv(out + "/sensitivity_cov.csv");
+    OutputFile csv(out + "/sensitivity_cov.csv");
     csv << "swept,E_cov,nu_cov,UCS_cov,TS_cov\n";
     for (const auto& [param, idx] : sweeps) {
       std::array<double, 4> cov{};

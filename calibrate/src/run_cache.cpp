@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -202,15 +204,35 @@ std::vector<SceneRuns> run_batch(const std::vector<Scene>& scenes, const std::st
     if (!store_path.empty()) store.emplace(store_path);  // one connection per worker
     if (store && !study.empty()) study_id = store->find_study(study);
   };
+  // An exception may not leave an OpenMP region (it would terminate the process): the first one
+  // is kept, the jobs not yet started are skipped, and it is rethrown once the region is done.
+  std::exception_ptr failure;
+  std::atomic<bool> failed{false};
+  auto keep_failure = [&] {
+#pragma omp critical(batch_failure)
+    if (!failure) failure = std::current_exception();
+    failed = true;
+  };
 #pragma omp parallel num_threads(threads)
   {
     std::optional<db::RunStore> store;
     std::optional<long> study_id;
-    open_store(store, study_id);
+    try {
+      open_store(store, study_id);
+    } catch (...) {
+      keep_failure();
+    }
 #pragma omp for schedule(dynamic, 1)
-    for (std::size_t n = 0; n < shared_jobs; ++n)
-      run_job(jobs[n], 1, store ? &*store : nullptr, study_id);
+    for (std::size_t n = 0; n < shared_jobs; ++n) {
+      if (failed) continue;
+      try {
+        run_job(jobs[n], 1, store ? &*store : nullptr, study_id);
+      } catch (...) {
+        keep_failure();
+      }
+    }
   }
+  if (failure) std::rethrow_exception(failure);
   // The alone jobs, once every shared job has finished, one after the other on every core. They
   // run here, outside the pool's region, so that each step's parallel region is a top-level one:
   // libgomp keeps the threads of those, but starts new threads for a nested region every time

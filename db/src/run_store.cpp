@@ -3,17 +3,24 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 namespace rockcal::db {
 namespace {
 
 constexpr int kApplicationId = 0x524B434C;  // "RKCL"
+
+// SQLITE_BUSY or SQLITE_LOCKED past the busy timeout, or at once where SQLite does not wait.
+struct StoreBusyError : StoreError {
+  using StoreError::StoreError;
+};
 
 // Schema migrations, applied in order; migration i brings user_version from i to i + 1.
 const char* const kMigrations[] = {
@@ -120,12 +127,26 @@ std::vector<double> split(const std::string& text) {
   return v;
 }
 
+// A failed SQLite call as an exception: damage (a malformed page, a page that is not a database
+// page) is StoreDamagedError naming the file, so every command refuses it with exit 3 and the
+// recovery advice instead of a bare "SQLite step failed".
+[[noreturn]] void fail(sqlite3* db, int rc, const std::string& what) {
+  const int primary = rc & 0xff;
+  const std::string msg = sqlite3_errmsg(db);
+  if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB) {
+    const char* file = sqlite3_db_filename(db, "main");
+    throw StoreDamagedError(damaged_store_message(file && *file ? file : "the run store", msg));
+  }
+  if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED) throw StoreBusyError(what + ": " + msg);
+  throw StoreError(what + ": " + msg);
+}
+
 // A prepared statement with bound parameters, finalised on scope exit.
 class Statement {
  public:
   Statement(sqlite3* db, const char* sql) : db_(db) {
-    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK)
-      throw StoreError(std::string("SQLite prepare failed: ") + sqlite3_errmsg(db));
+    if (const int rc = sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr); rc != SQLITE_OK)
+      fail(db, rc, "SQLite prepare failed");
   }
   ~Statement() { sqlite3_finalize(stmt_); }
   Statement& bind(int i, const std::string& v) {
@@ -148,7 +169,7 @@ class Statement {
     const int rc = sqlite3_step(stmt_);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    throw StoreError(std::string("SQLite step failed: ") + sqlite3_errmsg(db_));
+    fail(db_, rc, "SQLite step failed");
   }
   std::string text(int c) const {
     const auto* p = sqlite3_column_text(stmt_, c);
@@ -165,8 +186,7 @@ class Statement {
 
  private:
   void check(int rc) {
-    if (rc != SQLITE_OK)
-      throw StoreError(std::string("SQLite bind failed: ") + sqlite3_errmsg(db_));
+    if (rc != SQLITE_OK) fail(db_, rc, "SQLite bind failed");
   }
   sqlite3* db_;
   sqlite3_stmt* stmt_ = nullptr;
@@ -188,6 +208,18 @@ std::string run_key(const std::string& inputs, std::uint64_t seed, const std::st
   return buf;
 }
 
+std::string damaged_store_message(const std::string& path, const std::string& what) {
+  // quick_check answers in lines ("*** in database main ***", "Page 10: ..."): keep one line.
+  std::string said;
+  std::istringstream lines(what);
+  for (std::string line; std::getline(lines, line);)
+    if (!line.empty() && line.rfind("***", 0) != 0) said += (said.empty() ? "" : "; ") + line;
+  return path + " is a SQLite database that cannot be read (" + (said.empty() ? what : said) +
+         "): the file is damaged or truncated, and nothing more was written to it. If it holds "
+         "runs, recover them into a new store with `sqlite3 " +
+         path + " .recover | sqlite3 recovered.db` and pass --db recovered.db";
+}
+
 std::string RunStore::default_path() {
   const char* env = std::getenv("ROCKCAL_DB");
   return env && *env ? env : "rockcal.db";
@@ -199,16 +231,37 @@ namespace {
 // "unable to open database file"; empty when nothing is wrong that can be seen from outside.
 std::string unopenable_reason(const std::string& path) {
   namespace fs = std::filesystem;
+  if (path.empty()) return "the path is empty (give a file name, or --no-db to store nothing)";
   std::error_code ec;
   const fs::path p(path);
+  const auto link = fs::symlink_status(p, ec);
+  if (fs::is_symlink(link)) {
+    std::error_code follow;
+    const auto target = fs::status(p, follow);
+    if (follow && follow != std::errc::no_such_file_or_directory)
+      return "it is a symbolic link that cannot be followed (" + follow.message() + ")";
+    if (!fs::exists(target))
+      return "it is a symbolic link to " + fs::read_symlink(p, ec).string() +
+             ", which does not exist";
+  }
+  const fs::path absolute = fs::absolute(p, ec);
+  for (const char* kernel : {"/proc", "/sys", "/dev"})
+    if (absolute.string().rfind(std::string(kernel) + "/", 0) == 0)
+      return std::string("it is in the kernel's ") + kernel +
+             " file system, where no run store can live";
   const auto st = fs::status(p, ec);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
   if (fs::exists(st)) {
     if (fs::is_directory(st)) return "it is a folder, not a run store file";
     if (!fs::is_regular_file(st)) return "it is not a regular file";
     if (::access(path.c_str(), R_OK) != 0) return "the file is not readable (permissions)";
+    // WAL mode keeps two files beside the store (-wal, -shm) that every connection may create.
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+      return "its folder " + dir.string() +
+             " is not writable, and a run store (SQLite in WAL mode) creates its -wal and -shm "
+             "files beside it; the file itself is fine: copy it to a writable folder";
     return {};
   }
-  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
   if (!fs::is_directory(dir, ec))
     return "the folder " + dir.string() + " does not exist, so the store cannot be created there";
   if (::access(dir.c_str(), W_OK | X_OK) != 0)
@@ -246,12 +299,30 @@ RunStore::RunStore(const std::string& path) : path_(path) {
                          ": the run store is read-only (check the file's permissions, or pass "
                          "another --db); nothing was run");
   }
-  try {
-    migrate();
-  } catch (...) {
-    sqlite3_close(db_);
-    db_ = nullptr;
-    throw;
+  // Two processes that create one new store together can meet in a lock upgrade that SQLite
+  // answers with SQLITE_BUSY at once, without the busy timeout (a shared lock waiting for an
+  // exclusive one, e.g. the switch to WAL): setting the store up retries for as long as any other
+  // write would wait.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  for (int attempt = 0;; ++attempt) {
+    try {
+      migrate();
+      break;
+    } catch (const StoreBusyError&) {
+      if (std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5 + 7 * (attempt % 8)));
+        continue;
+      }
+      sqlite3_close(db_);
+      db_ = nullptr;
+      throw StoreOpenError(path +
+                           ": the run store stayed locked by another process for 30 s "
+                           "while it was being set up; nothing was run");
+    } catch (...) {
+      sqlite3_close(db_);
+      db_ = nullptr;
+      throw;
+    }
   }
 }
 
@@ -259,9 +330,14 @@ RunStore::~RunStore() { sqlite3_close(db_); }
 
 void RunStore::exec(const char* sql) {
   char* err = nullptr;
-  if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+  if (const int rc = sqlite3_exec(db_, sql, nullptr, nullptr, &err); rc != SQLITE_OK) {
     const std::string msg = err ? err : sqlite3_errmsg(db_);
     sqlite3_free(err);
+    const int primary = rc & 0xff;
+    if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB)
+      throw StoreDamagedError(damaged_store_message(path_, msg));
+    if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED)
+      throw StoreBusyError(path_ + ": " + msg);
     throw StoreError(path_ + ": " + msg);
   }
 }
@@ -297,17 +373,16 @@ void RunStore::migrate() {
     Statement t(db_, "SELECT count(*) FROM sqlite_master");
     if (t.step()) tables = int(t.integer(0));
   } catch (const StoreError& e) {
+    if (dynamic_cast<const StoreBusyError*>(&e)) throw;  // the constructor waits and retries
     // Tell a foreign file from a damaged store: the advice differs, and neither is "delete it".
     if (!has_sqlite_header(path_))
       throw StoreOpenError(
           path_ +
           " is not a SQLite database (it lacks the SQLite header), so not a rockcal "
           "run store; it was not changed. Pass another --db");
-    throw StoreOpenError(
-        path_ + " is a SQLite database that cannot be read (" + e.what() +
-        "): the file is damaged or truncated; it was not changed. If it holds runs, "
-        "recover them with `sqlite3 " +
-        path_ + " .recover`");
+    if (dynamic_cast<const StoreDamagedError*>(&e)) throw;
+    throw StoreOpenError(path_ + ": cannot open the run store (" + e.what() +
+                         "); it was not changed");
   }
   const bool fresh = app == 0 && version == 0 && tables == 0;
   if (!fresh && app != kApplicationId)
@@ -318,6 +393,14 @@ void RunStore::migrate() {
     throw StoreOpenError(path_ + " has schema version " + std::to_string(version) +
                          ", newer than this rockcal (" + std::to_string(kSchemaVersion) +
                          "); upgrade rockcal. Nothing was changed");
+  // Damaged interior pages pass the header reads above and break a statement later, possibly
+  // after a study row went in: check every page's structure before anything is written.
+  // quick_check skips the index-content comparison of integrity_check (docs/store.md: its cost).
+  if (!fresh) {
+    Statement q(db_, "PRAGMA quick_check(1)");
+    const std::string verdict = q.step() ? q.text(0) : "no answer";
+    if (verdict != "ok") throw StoreDamagedError(damaged_store_message(path_, verdict));
+  }
   exec("PRAGMA journal_mode=WAL");
   exec("PRAGMA foreign_keys=ON");
   exec("PRAGMA synchronous=NORMAL");

@@ -13,6 +13,12 @@ std::ofstream open(const std::string& path) {
   f.precision(10);
   return f;
 }
+
+// Every write is checked: a full disk shows at close, not in a silently short file.
+void finish(std::ofstream& f, const std::string& path) {
+  f.close();
+  if (f.fail()) throw std::runtime_error("writing " + path + " failed (disk full or I/O error)");
+}
 }  // namespace
 
 void write_specimen_vtk(const Specimen& sp, const LabResult& r, const std::string& path) {
@@ -38,6 +44,7 @@ void write_specimen_vtk(const Specimen& sp, const LabResult& r, const std::strin
   for (std::size_t k = 0; k < nb; ++k)
     f << (k < r.bond_intact_fraction_x100.size() ? int(r.bond_intact_fraction_x100[k]) : 100)
       << '\n';
+  finish(f, path);
 }
 
 void write_cracks_vtk(const LabResult& r, const std::string& path) {
@@ -55,6 +62,7 @@ void write_cracks_vtk(const LabResult& r, const std::string& path) {
   for (const CrackEvent& c : r.cracks) f << int(c.mode) << '\n';
   f << "SCALARS step int 1\nLOOKUP_TABLE default\n";
   for (const CrackEvent& c : r.cracks) f << c.step << '\n';
+  finish(f, path);
 }
 
 }  // namespace rockcal::solver

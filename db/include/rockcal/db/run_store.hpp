@@ -24,6 +24,15 @@ struct StoreError : std::runtime_error {
 struct StoreOpenError : StoreError {
   using StoreError::StoreError;
 };
+// The file is a store whose pages are damaged: found by the integrity check at open, or by SQLite
+// (SQLITE_CORRUPT, SQLITE_NOTADB) at any later statement. The message names the file and how to
+// recover its runs; whatever statement met the damage wrote nothing.
+struct StoreDamagedError : StoreOpenError {
+  using StoreOpenError::StoreOpenError;
+};
+
+// The advice given for a damaged store file (what = SQLite's own words).
+std::string damaged_store_message(const std::string& path, const std::string& what);
 
 struct Curve {
   std::string name;
@@ -69,8 +78,9 @@ class RunStore {
   // $ROCKCAL_DB if set, else rockcal.db in the working directory.
   static std::string default_path();
 
-  // Opens (creating if absent) and migrates. A file that is not a rockcal database, or one with a
-  // newer schema, is refused with StoreError and left untouched.
+  // Opens (creating if absent) and migrates. A file that is not a rockcal database, one with a
+  // newer schema, or one that fails SQLite's quick_check (damaged pages) is refused with
+  // StoreOpenError and left untouched.
   explicit RunStore(const std::string& path);
   ~RunStore();
   RunStore(const RunStore&) = delete;
