@@ -71,12 +71,11 @@ void print_population(const calibrate::CalibrationReport& rep) {
   for (int k = 0; k < 4; ++k) {
     const auto& e = pop.estimate[k];
     std::cout << fmt::format(
-        "  {:<4} {:>4}  {:>9.4g}  {:>10.4g}  {:5.1f} %   {:+7.2f} %   [{:+.2f}, {:+.2f}] %   {:>9} "
-        " "
-        "{}\n",
+        "  {:<4} {:>4}  {:>9.4g}  {:>10.4g}  {:5.1f} %   {:+7.2f} %   {:<20}  {:>9}  {}\n",
         calibrate::kPropertyNames[k], kUnits[k], pop.target[k], e.mean, 100 * e.cov(),
-        100 * pop.relative_error[k], 100 * (e.ci_low / pop.target[k] - 1),
-        100 * (e.ci_high / pop.target[k] - 1), e.specimens, pop.pinned[k] ? "yes" : "no");
+        100 * pop.relative_error[k],
+        calibrate::relative_interval_text(e.ci_low, e.ci_high, pop.target[k], e.specimens),
+        e.specimens, pop.pinned[k] ? "yes" : "no");
   }
 }
 
@@ -96,10 +95,12 @@ void print_held_out(const calibrate::CalibrationReport& rep) {
   for (int k = 0; k < 4; ++k) {
     const auto& p = rep.held_out_prediction->estimate[k];
     const auto& b = h.properties[k];
-    std::cout << fmt::format(
-        "  {:<4} {:>4}  {:>9.4g}  [{:.4g}, {:.4g}]  {:>14.4g}   {:+7.2f} %   {}\n",
-        calibrate::kPropertyNames[k], kUnits[k], p.mean, p.ci_low, p.ci_high, b.mean,
-        100 * b.relative_error, last.agrees[k] ? "yes" : "NO");
+    const std::string interval = std::isfinite(p.ci_low)
+                                     ? fmt::format("[{:.4g}, {:.4g}]", p.ci_low, p.ci_high)
+                                     : fmt::format("none ({} specimens)", p.specimens);
+    std::cout << fmt::format("  {:<4} {:>4}  {:>9.4g}  {:<20}  {:>10.4g}   {:+7.2f} %   {}\n",
+                             calibrate::kPropertyNames[k], kUnits[k], p.mean, interval, b.mean,
+                             100 * b.relative_error, last.agrees[k] ? "yes" : "NO");
   }
 }
 
@@ -178,9 +179,9 @@ int execute(const CalibrateArgs& a) {
     for (int k = 0; k < 4; ++k) {
       const auto& e = it.estimate.estimate[k];
       const double t = it.estimate.target[k];
-      std::cout << fmt::format("  {} {:+.2f} % [{:+.1f}, {:+.1f}]", calibrate::kPropertyNames[k],
-                               100 * it.estimate.relative_error[k], 100 * (e.ci_low / t - 1),
-                               100 * (e.ci_high / t - 1));
+      std::cout << fmt::format(
+          "  {} {:+.2f} % {}", calibrate::kPropertyNames[k], 100 * it.estimate.relative_error[k],
+          calibrate::relative_interval_text(e.ci_low, e.ci_high, t, e.specimens, 1));
     }
     if (it.prediction)
       std::cout << fmt::format("   batch {} its prediction",

@@ -178,7 +178,9 @@ TEST(Calibration, PooledEstimateAtOneProposalIsTheStudentTMean) {
   const PopulationEstimate e = pooled_estimate(obs, 5.0);
   EXPECT_DOUBLE_EQ(e.mean, 10.0);
   EXPECT_NEAR(e.sd, 1.0, 1e-12);
-  EXPECT_NEAR(e.ci_high - e.mean, 4.303 / std::sqrt(3.0), 1e-9);
+  // On the log scale: mean exp(+-t se / mean), t = 4.303 at 2 dof, se = 1 / sqrt(3).
+  EXPECT_NEAR(e.ci_high, 10.0 * std::exp(4.303 / std::sqrt(3.0) / 10.0), 1e-9);
+  EXPECT_NEAR(e.ci_low, 10.0 * std::exp(-4.303 / std::sqrt(3.0) / 10.0), 1e-9);
   EXPECT_EQ(e.specimens, 3);
   // At another proposal, the same specimens carried by the ratio model (slope prior 1) and a
   // wider interval (the slope's uncertainty).
@@ -238,8 +240,29 @@ TEST(Calibration, PropertyStatsUseStudentT) {
   const PropertyStats p = property_stats(10.0, {9.0, 10.0, 11.0});
   EXPECT_DOUBLE_EQ(p.mean, 10.0);
   EXPECT_NEAR(p.cov, 0.1, 1e-12);
-  EXPECT_NEAR(p.ci_high - p.mean, 4.303 * 1.0 / std::sqrt(3.0), 1e-9);
+  EXPECT_NEAR(p.ci_high, 10.0 * std::exp(4.303 / std::sqrt(3.0) / 10.0), 1e-9);
   EXPECT_DOUBLE_EQ(p.relative_error, 0.0);
+}
+
+TEST(Calibration, NoIntervalFromFewerThanThreeSpecimensAndNoneBelowZero) {
+  // Two specimens: the t quantile is 12.7 and the scatter one difference; one has no scatter.
+  for (const std::vector<double>& v : {std::vector<double>{9.0, 11.0}, std::vector<double>{9.0}}) {
+    const PropertyStats p = property_stats(10.0, v);
+    EXPECT_TRUE(std::isnan(p.ci_low) && std::isnan(p.ci_high)) << v.size();
+    EXPECT_EQ(relative_interval_text(p.ci_low, p.ci_high, 10.0, p.specimens),
+              "no interval (" + std::to_string(v.size()) + " specimen" +
+                  (v.size() == 1 ? "" : "s") + ", 3 needed)");
+  }
+  const PopulationEstimate two = pooled_estimate({{5.0, 9.0}, {5.0, 11.0}}, 5.0);
+  EXPECT_TRUE(std::isnan(two.ci_low));
+  // A wide scatter: the symmetric Student t interval would reach -12.4 MPa; the log-scale one
+  // stays positive and still holds the mean.
+  const PropertyStats wide = property_stats(10.0, {1.0, 10.0, 19.0});
+  EXPECT_NEAR(wide.mean - 4.303 * 9.0 / std::sqrt(3.0), -12.36, 0.01);
+  EXPECT_GT(wide.ci_low, 0.0);
+  EXPECT_NEAR(wide.ci_low, 10.0 * std::exp(-4.303 * 9.0 / std::sqrt(3.0) / 10.0), 1e-9);
+  EXPECT_LT(wide.ci_low, wide.mean);
+  EXPECT_GT(wide.ci_high, wide.mean);
 }
 
 }  // namespace

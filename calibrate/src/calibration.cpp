@@ -105,15 +105,19 @@ Verification run_batch_at(const CalibrationRequest& req, const regress::MicroPar
 // interval: specimens carried from far proposals add the slope's uncertainty, and once enough
 // specimens ran near the current proposal they cost more precision than they bring.
 PopulationEstimate best_pool(const std::vector<Observation>& observations, double predicted) {
+  const auto width = [](const PopulationEstimate& e) {
+    const double w = e.ci_high - e.ci_low;
+    return std::isfinite(w) ? w : std::numeric_limits<double>::infinity();
+  };
   PopulationEstimate best = pooled_estimate(observations, predicted);
   best.first_batch = observations.empty() ? 0 : observations.front().batch;
   for (std::size_t i = 1; i < observations.size(); ++i) {
     if (observations[i].batch == observations[i - 1].batch) continue;
     const std::vector<Observation> suffix(observations.begin() + std::ptrdiff_t(i),
                                           observations.end());
-    if (suffix.size() < 2) break;
+    if (suffix.size() < std::size_t(kMinimumForInterval)) break;
     PopulationEstimate e = pooled_estimate(suffix, predicted);
-    if (e.ci_high - e.ci_low < best.ci_high - best.ci_low) {
+    if (width(e) < width(best)) {
       best = e;
       best.first_batch = observations[i].batch;
     }
@@ -226,16 +230,16 @@ PropertyStats property_stats(double target, const std::vector<double>& values) {
   p.cov = sd / std::fabs(p.mean);
   p.relative_error = (p.mean - target) / target;
   p.specimens = int(n);
-  const double half = n > 1 ? student_t95(int(n) - 1) * sd / std::sqrt(double(n)) : 0.0;
-  p.ci_low = p.mean - half;
-  p.ci_high = p.mean + half;
+  interval95(p.mean, sd / std::sqrt(double(n)), int(n), p.ci_low, p.ci_high);
   return p;
 }
 
 bool needs_correction(const PopulationReport& r, int k, double tolerance) {
   const double err = std::fabs(r.relative_error[k]);
   const PopulationEstimate& e = r.estimate[k];
-  const bool significant = !(e.ci_low <= r.target[k] && r.target[k] <= e.ci_high);
+  // No interval yet (fewer than 3 specimens): nothing is significant.
+  const bool significant = std::isfinite(e.ci_low) && std::isfinite(e.ci_high) &&
+                           !(e.ci_low <= r.target[k] && r.target[k] <= e.ci_high);
   return err > tolerance || (err > 0.5 * tolerance && significant);
 }
 
@@ -469,9 +473,10 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
   const std::string tolerance_text = rock.tolerance_text();
   const auto interval = [&](int k) {
     const PopulationEstimate& e = last.estimate.estimate[k];
-    return fmt::format("estimate {:+.2f} %, 95 % interval [{:+.2f}, {:+.2f}] % on {} specimens",
-                       100 * last.estimate.relative_error[k], 100 * (e.ci_low / target[k] - 1),
-                       100 * (e.ci_high / target[k] - 1), e.specimens);
+    return fmt::format("estimate {:+.2f} %, 95 % interval {} on {} specimens",
+                       100 * last.estimate.relative_error[k],
+                       relative_interval_text(e.ci_low, e.ci_high, target[k], e.specimens),
+                       e.specimens);
   };
   const std::string spent = fmt::format("{} UCS and {} tension tests in {} batch(es)",
                                         rep.ucs_tests, rep.tension_tests, rep.history.size());

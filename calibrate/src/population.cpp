@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace rockcal::calibrate {
@@ -14,6 +15,32 @@ double student_t95(int dof) {
   if (dof <= 30) return t[dof - 1];
   // Beyond 30: the normal quantile with the first Cornish-Fisher correction (within 0.1 %).
   return 1.959964 + 2.372 / double(dof);
+}
+
+void interval95(double mean, double standard_error, int specimens, double& low, double& high) {
+  low = high = std::numeric_limits<double>::quiet_NaN();
+  if (specimens < kMinimumForInterval || !std::isfinite(mean) || !std::isfinite(standard_error))
+    return;
+  const double t = student_t95(specimens - 1);
+  if (mean > 0.0) {
+    const double h = t * standard_error / mean;
+    low = mean * std::exp(-h);
+    high = mean * std::exp(h);
+  } else {
+    low = mean - t * standard_error;
+    high = mean + t * standard_error;
+  }
+}
+
+std::string relative_interval_text(double low, double high, double reference, int specimens,
+                                   int decimals) {
+  if (!std::isfinite(low) || !std::isfinite(high) || !(reference != 0.0))
+    return "no interval (" + std::to_string(specimens) + " specimen" + (specimens == 1 ? "" : "s") +
+           ", " + std::to_string(kMinimumForInterval) + " needed)";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "[%+.*f, %+.*f] %%", decimals, 100 * (low / reference - 1),
+                decimals, 100 * (high / reference - 1));
+  return buf;
 }
 
 PopulationEstimate pooled_estimate(const std::vector<Observation>& obs, double predicted_now,
@@ -73,9 +100,7 @@ PopulationEstimate pooled_estimate(const std::vector<Observation>& obs, double p
   const double se2 = (n > 1 ? e.sd * e.sd / double(n) : 0.0) +
                      (sxx > 0.0 || xm != 0.0 ? dmean_db * dmean_db * var_b : 0.0);
   e.standard_error = std::sqrt(se2);
-  const double half = n > 1 ? student_t95(int(n) - 1) * e.standard_error : 0.0;
-  e.ci_low = e.mean - half;
-  e.ci_high = e.mean + half;
+  interval95(e.mean, e.standard_error, int(n), e.ci_low, e.ci_high);
   return e;
 }
 
@@ -101,7 +126,8 @@ int specimens_needed(double cov, double half_width, int minimum) {
 namespace rockcal::calibrate {
 
 int more_specimens_needed(const PopulationEstimate& e, double half_width) {
-  if (!(e.mean > 0.0) || e.specimens < 2 || !(half_width > 0.0)) return 2;
+  if (!(e.mean > 0.0) || e.specimens < kMinimumForInterval || !(half_width > 0.0))
+    return std::max(2, kMinimumForInterval - e.specimens);
   const double n = e.specimens;
   const double scatter2 = e.sd * e.sd;
   // The slope's share of the squared standard error; m new specimens at the current proposal

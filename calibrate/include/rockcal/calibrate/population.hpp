@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace rockcal::calibrate {
@@ -29,7 +30,7 @@ struct PopulationEstimate {
   double mean = 0.0;                   // population mean at the current proposal
   double standard_error = 0.0;         // of the mean: scatter and slope uncertainty
   double sd = 0.0;                     // specimen-to-specimen standard deviation (carried values)
-  double ci_low = 0.0, ci_high = 0.0;  // 95 % interval of the mean (Student t, n - 1 dof)
+  double ci_low = 0.0, ci_high = 0.0;  // 95 % interval of the mean (interval95); nan below 3
   double slope = 1.0, slope_sd = 0.0;  // b and its posterior standard deviation
   int first_batch = 0;                 // the pool: the specimens of this batch and later ones
   double cov() const { return mean != 0.0 ? sd / mean : 0.0; }
@@ -38,7 +39,21 @@ struct PopulationEstimate {
 // The default prior on the slope: the DEM's sensitivity is the relations' within a factor 2.
 inline constexpr double kSlopePriorSd = 0.5;
 
-// nan fields when there is no observation; a zero-width interval from a single one.
+// An interval from fewer specimens says nothing: with 2 the t quantile is 12.7 and the scatter
+// rests on one difference, with 1 there is no scatter at all.
+inline constexpr int kMinimumForInterval = 3;
+
+// The 95 % interval of a positive mean on the log scale, mean exp(+-t se / mean) with Student t
+// at n - 1 dof: it never reaches zero or below (a strength is positive), and matches the
+// symmetric interval to second order when se / mean is small. A mean <= 0 gets the symmetric
+// one. nan below kMinimumForInterval specimens.
+void interval95(double mean, double standard_error, int specimens, double& low, double& high);
+
+// "[-1.23, +2.34] %" relative to `reference`, or "no interval (2 specimens, 3 needed)".
+std::string relative_interval_text(double low, double high, double reference, int specimens,
+                                   int decimals = 2);
+
+// nan fields when there is no observation; no interval (nan) from fewer than 3.
 PopulationEstimate pooled_estimate(const std::vector<Observation>& observations,
                                    double predicted_now, double slope_prior_sd = kSlopePriorSd);
 
