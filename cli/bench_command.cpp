@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "flags.hpp"
 #include "output_dir.hpp"
 #include "rockcal/solver/lab_test.hpp"
 #include "rockcal/solver/specimen.hpp"
@@ -118,13 +119,13 @@ void add_bench_command(CLI::App& app) {
                                      "Time the default UCS test (1 thread baseline and "
                                      "--threads N in the same run)");
   cmd->add_option("--threads", args->threads, "threads for the measured run")
-      ->check(CLI::Range(1, 256));
+      ->check(integer_in(1, 256));
   cmd->add_option("--wd", args->width_over_d, "width over median diameter");
   cmd->add_option("--scene", args->scene_path, "scene TOML (default: built-in Hawkesbury)");
   cmd->add_option("--csv-dir", args->csv_dir, "where the per-machine CSV goes");
   cmd->add_flag("--skip-baseline", args->skip_baseline, "do not run the 1-thread baseline");
   cmd->add_option("--repeat", args->repeat, "interleaved repeats; the best of each is reported")
-      ->check(CLI::Range(1, 100));
+      ->check(integer_in(1, 100));
   cmd->callback([args]() { execute(*args); });
 }
 

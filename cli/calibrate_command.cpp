@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "flags.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
 #include "regress_files.hpp"
@@ -330,11 +331,14 @@ void add_calibrate_command(CLI::App& app) {
                 "UCS's own tolerance (default: rock file's ucs_tolerance, else --tol)");
   c->add_option("--realisations", a->realisations,
                 "minimum UCS tests per batch (default: rock file, auto = one per core, >= 2; "
-                "tension tests: three times as many)");
-  c->add_option("--budget-runs", a->budget_runs, "lab-test runs allowed (default: rock file)");
+                "tension tests: three times as many)")
+      ->check(integer_in(1, 100));
+  c->add_option("--budget-runs", a->budget_runs, "lab-test runs allowed (default: rock file)")
+      ->check(integer_in(2, 100000));
   c->add_option("--budget-minutes", a->budget_minutes, "wall minutes allowed (default 10)");
   c->add_option("--wd", a->width_over_d, "override the rock's w/d (a quick check at small w/d)");
-  c->add_option("--threads", a->threads, "parallel runs (default: one per core)");
+  c->add_option("--threads", a->threads, "parallel runs (default: one per core)")
+      ->check(integer_in(0, 1024));
   c->add_option("--out", a->out, "output folder (default out/calibrate)");
   c->add_option("--db", a->db, "run store (default $ROCKCAL_DB or ./rockcal.db)");
   c->add_flag("--no-db", a->no_db, "do not use the run store (always compute)");

@@ -17,6 +17,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "flags.hpp"
 #include "lab_runs.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
@@ -217,15 +218,15 @@ void add_envelope_command(CLI::App& app) {
   cmd->add_option("--scene", args->scene_path, "base scene (default: built-in defaults)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--wd", args->width_over_d, "w/d of the specimens (default 20)");
-  cmd->add_option("--seeds", args->seeds, "realisations per point (default 1)");
-  cmd->add_option("--k-star", args->k_star, "stiffness ratios (default 1,2,4,10)")->delimiter(',');
-  cmd->add_option("--c-over-t", args->c_over_t, "cohesion over tensile strength (1,3,10,20)")
-      ->delimiter(',');
-  cmd->add_option("--phi-b", args->phi_b_deg, "bond friction angles [deg] (0,30,60)")
-      ->delimiter(',');
+  cmd->add_option("--seeds", args->seeds, "realisations per point (default 1)")
+      ->check(integer_in(1, 100));
+  add_number_list(cmd, "--k-star", args->k_star, "stiffness ratios (default 1,2,4,10)");
+  add_number_list(cmd, "--c-over-t", args->c_over_t, "cohesion over tensile strength (1,3,10,20)");
+  add_number_list(cmd, "--phi-b", args->phi_b_deg, "bond friction angles [deg] (0,30,60)");
   cmd->add_option("--E-star", args->E_star_GPa, "E* [GPa] (default 20, Table 3.4)");
   cmd->add_option("--t", args->t_MPa, "bond tensile strength t [MPa] (default 4, Table 3.4)");
-  cmd->add_option("--jobs", args->jobs, "runs in parallel (default: one per core)");
+  cmd->add_option("--jobs", args->jobs, "runs in parallel (default: one per core)")
+      ->check(integer_in(0, 1024));
   cmd->add_option("--out", args->out_dir, "output directory (default out/envelope)");
   cmd->add_option("--db", args->db, "run store (default $ROCKCAL_DB or ./rockcal.db)");
   cmd->add_flag("--no-db", args->no_db, "do not use the run store (always compute)");

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "flags.hpp"
 #include "output_dir.hpp"
 #include "rockcal/calibrate/cluster.hpp"
 #include "rockcal/db/run_store.hpp"
@@ -46,6 +47,7 @@ int run_cli(int argc, char** argv) {
   rockcal::cli::add_sweep_command(app);
   rockcal::cli::add_regress_command(app);
   rockcal::cli::add_study_command(app);
+  rockcal::cli::refuse_empty_and_contradictory(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

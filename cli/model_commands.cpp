@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "flags.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
 #include "rockcal/regress/rock_models.hpp"
@@ -297,7 +298,7 @@ void add_model_commands(CLI::App& app) {
   {
     auto a = std::make_shared<DamageArgs>();
     CLI::App* c = app.add_subcommand("damage", "Weibull statistical damage model of jointed rock");
-    c->add_option("--beta", a->betas, "joint angles [deg]")->delimiter(',');
+    add_number_list(c, "--beta", a->betas, "joint angles [deg]");
     c->add_option("--criterion", a->criterion, "jaeger or hoek-brown")
         ->check(CLI::IsMember({"jaeger", "hoek-brown"}));
     c->add_option("--E", a->E_GPa, "intact Young's modulus [GPa]");
@@ -314,7 +315,7 @@ void add_model_commands(CLI::App& app) {
     c->add_option("--ks", a->ks, "joint shear stiffness [GPa/m]");
     c->add_option("--spacing", a->spacing, "joint spacing [m]");
     c->add_option("--max-strain", a->max_strain, "strain range (default 2.5 x the largest eps_1f)");
-    c->add_option("--points", a->points, "points per curve");
+    c->add_option("--points", a->points, "points per curve")->check(integer_in(2, 100000));
     a->out.add(c);
     c->callback([a] { run_damage(*a); });
   }
@@ -322,7 +323,7 @@ void add_model_commands(CLI::App& app) {
     auto a = std::make_shared<DynamicArgs>();
     CLI::App* c =
         app.add_subcommand("dynamic", "Dynamic strength model of jointed rock and rate laws");
-    c->add_option("--beta", a->betas, "joint angles [deg]")->delimiter(',');
+    add_number_list(c, "--beta", a->betas, "joint angles [deg]");
     c->add_option("--cj", a->cj, "joint cohesion [MPa]");
     c->add_option("--phij", a->phij, "joint friction angle [deg]");
     c->add_option("--ucs", a->ucs, "intact static UCS [MPa]");
@@ -332,7 +333,7 @@ void add_model_commands(CLI::App& app) {
     c->add_option("--reference", a->reference, "reference strain rate [1/s]");
     c->add_option("--rate-min", a->rate_min, "lowest strain rate [1/s]");
     c->add_option("--rate-max", a->rate_max, "highest strain rate [1/s]");
-    c->add_option("--points", a->points, "points per curve");
+    c->add_option("--points", a->points, "points per curve")->check(integer_in(2, 100000));
     a->out.add(c);
     c->callback([a] { run_dynamic(*a); });
   }

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "flags.hpp"
 #include "lab_runs.hpp"
 #include "output_dir.hpp"
 #include "parity_cases.hpp"
@@ -205,10 +206,12 @@ void add_parity_command(CLI::App& app) {
       "parity", "Run the thesis' published flat-joint cases and compare with its PFC2D results");
   cmd->add_option("--cases", args->cases_path, "case file (default data/parity/thesis.toml)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--seeds", args->seeds, "random realisations per case (default 3)");
+  cmd->add_option("--seeds", args->seeds, "random realisations per case (default 3)")
+      ->check(integer_in(1, 1000));
   cmd->add_flag("--quick", args->quick, "run at a small w/d (a check in minutes)");
   cmd->add_option("--quick-wd", args->quick_width_over_d, "w/d used by --quick (default 20)");
-  cmd->add_option("--jobs", args->jobs, "runs in parallel (default: one per core)");
+  cmd->add_option("--jobs", args->jobs, "runs in parallel (default: one per core)")
+      ->check(integer_in(0, 1024));
   cmd->add_option("--out", args->out_dir, "output directory for parity.csv/.json/.svg");
   cmd->add_option("--db", args->db, "run store (default $ROCKCAL_DB or ./rockcal.db)");
   cmd->add_flag("--no-db", args->no_db, "do not use the run store (always compute)");

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "flags.hpp"
 #include "lab_runs.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
@@ -66,16 +67,6 @@ void write_curve(const db::RunRecord& rec, const std::string& stem) {
 // A stored result for printing; 0 when the run did not measure it (JSON gives null instead).
 double result(const db::RunRecord& rec, const char* name) {
   return stored_value(rec, name).value_or(0.0);
-}
-
-// A non-negative integer flag in [lo, hi], digits only: no sign, exponent or wrap-around.
-std::uint64_t parse_count(const char* flag, const std::string& text, std::uint64_t lo,
-                          std::uint64_t hi) {
-  std::uint64_t v = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < lo || v > hi)
-    throw InputError(fmt::format("{} = {} must be an integer in [{}, {}]", flag, text, lo, hi));
-  return v;
 }
 
 int execute(const RunArgs& a) {

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "flags.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
 #include "rockcal/calibrate/cluster.hpp"
@@ -154,23 +155,21 @@ void add_study_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   c->add_option("--wd", a->width_over_d, "w/d of the base point (default 30)");
   c->add_option("--realisations", a->options.base_realisations,
-                "specimens per setting of velocity, w/d and density scaling (default 3)");
-  c->add_option("--velocity-factors", a->options.velocity_factors,
-                "factors on the platen and grip velocities (default 0.5,1,2,4; smallest = "
-                "reference)")
-      ->delimiter(',');
-  c->add_option("--w-over-d", a->options.w_over_d,
-                "w/d settings (default 10,15,20,30,45,60; largest = reference)")
-      ->delimiter(',');
-  c->add_option("--seeds", a->options.realisations,
-                "numbers of realisations R to compare, the mean of seeds 1..R (default "
-                "1,2,3,5,8; largest = reference)")
-      ->delimiter(',');
-  c->add_option("--density-scaling", a->options.density_scaling,
-                "density scaling settings: the timestep over the stable one (default 1,1.3,2; "
-                "smallest = reference)")
-      ->delimiter(',');
-  c->add_option("--jobs", a->jobs, "runs in parallel (default: one per core)");
+                "specimens per setting of velocity, w/d and density scaling (default 3)")
+      ->check(integer_in(1, 100));
+  add_number_list(c, "--velocity-factors", a->options.velocity_factors,
+                  "factors on the platen and grip velocities (default 0.5,1,2,4; smallest = "
+                  "reference)");
+  add_number_list(c, "--w-over-d", a->options.w_over_d,
+                  "w/d settings (default 10,15,20,30,45,60; largest = reference)");
+  add_integer_list(c, "--seeds", a->options.realisations, 1, 100,
+                   "numbers of realisations R to compare, the mean of seeds 1..R (default "
+                   "1,2,3,5,8; largest = reference)");
+  add_number_list(c, "--density-scaling", a->options.density_scaling,
+                  "density scaling settings: the timestep over the stable one (default 1,1.3,2; "
+                  "smallest = reference)");
+  c->add_option("--jobs", a->jobs, "runs in parallel (default: one per core)")
+      ->check(integer_in(0, 1024));
   c->add_option("--out", a->out, "output folder (default out/study_cost)");
   c->add_option("--db", a->db, "run store (default $ROCKCAL_DB or ./rockcal.db)");
   c->add_flag("--no-db", a->no_db, "do not use the run store");

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "flags.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
 #include "rockcal/calibrate/calibration.hpp"
@@ -271,15 +272,18 @@ void add_sweep_command(CLI::App& app) {
     c->add_option("--scene", a->scene, "base scene (default: the Table 3.4 base point)")
         ->check(CLI::ExistingFile);
     c->add_option("--wd", a->width_over_d, "w/d of the specimens (default 20; resolution: n/a)");
-    c->add_option("--realisations", a->realisations, "specimens per point");
+    c->add_option("--realisations", a->realisations, "specimens per point")
+        ->check(integer_in(1, 100));
     if (k == "resolution")
-      c->add_option("--w-over-d", a->w_over_d, "w/d values (default 5,10,15,20,30,45,60)")
-          ->delimiter(',');
+      add_number_list(c, "--w-over-d", a->w_over_d, "w/d values (default 5,10,15,20,30,45,60)");
     if (k == "design") {
-      c->add_option("--count", a->count, "design points (default 85, as the thesis)");
-      c->add_option("--design-seed", a->design_seed, "seed of the Latin hypercube");
+      c->add_option("--count", a->count, "design points (default 85, as the thesis)")
+          ->check(integer_in(2, 10000));
+      c->add_option("--design-seed", a->design_seed, "seed of the Latin hypercube")
+          ->check(integer_in(0, std::uint64_t(1) << 62));
     }
-    c->add_option("--jobs", a->jobs, "runs in parallel (default: one per core)");
+    c->add_option("--jobs", a->jobs, "runs in parallel (default: one per core)")
+        ->check(integer_in(0, 1024));
     c->add_option("--out", a->out, "output folder (default out/sweep_<kind>)");
     c->add_option("--db", a->db, "run store (default $ROCKCAL_DB or ./rockcal.db)");
     c->add_flag("--no-db", a->no_db, "do not use the run store");

@@ -1,0 +1,120 @@
+#include "flags.hpp"
+
+#include <spdlog/fmt/fmt.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+
+#include "scene_file.hpp"
+
+namespace rockcal::cli {
+namespace {
+
+std::vector<std::string> split_items(const std::string& flag, const std::string& text) {
+  if (text.empty()) throw InputError(flag + " is empty: give at least one value");
+  std::vector<std::string> items;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', start);
+    std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    const auto first = item.find_first_not_of(" \t"), last = item.find_last_not_of(" \t");
+    item = first == std::string::npos ? std::string() : item.substr(first, last - first + 1);
+    if (item.empty())
+      throw InputError(
+          fmt::format("{} {}: item {} is empty (give values separated by single "
+                      "commas)",
+                      flag, text, items.size() + 1));
+    items.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return items;
+}
+
+}  // namespace
+
+std::uint64_t parse_count(const std::string& flag, const std::string& text, std::uint64_t lo,
+                          std::uint64_t hi) {
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < lo || v > hi)
+    throw InputError(fmt::format("{} = {} must be an integer in [{}, {}]", flag,
+                                 text.empty() ? "''" : text, lo, hi));
+  return v;
+}
+
+CLI::Validator integer_in(std::uint64_t lo, std::uint64_t hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < lo ||
+            v > hi)
+          return fmt::format("{} must be an integer in [{}, {}]", text.empty() ? "''" : text, lo,
+                             hi);
+        return {};
+      },
+      fmt::format("INT in [{}, {}]", lo, hi));
+}
+
+std::vector<double> parse_number_list(const std::string& flag, const std::string& text) {
+  std::vector<double> values;
+  for (const std::string& item : split_items(flag, text)) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (end != item.c_str() + item.size() || !std::isfinite(v))
+      throw InputError(fmt::format("{} {}: \"{}\" is not a finite number", flag, text, item));
+    values.push_back(v);
+  }
+  return values;
+}
+
+std::vector<int> parse_integer_list(const std::string& flag, const std::string& text,
+                                    std::uint64_t lo, std::uint64_t hi) {
+  std::vector<int> values;
+  for (const std::string& item : split_items(flag, text))
+    values.push_back(int(parse_count(flag + " " + text + ": item", item, lo, hi)));
+  return values;
+}
+
+CLI::Option* add_number_list(CLI::App* command, const std::string& name,
+                             std::vector<double>& values, const std::string& description) {
+  return command
+      ->add_option_function<std::string>(
+          name,
+          [&values, name](const std::string& text) { values = parse_number_list(name, text); },
+          description)
+      ->type_name("LIST");
+}
+
+CLI::Option* add_integer_list(CLI::App* command, const std::string& name, std::vector<int>& values,
+                              std::uint64_t lo, std::uint64_t hi, const std::string& description) {
+  return command
+      ->add_option_function<std::string>(
+          name,
+          [&values, name, lo, hi](const std::string& text) {
+            values = parse_integer_list(name, text, lo, hi);
+          },
+          description)
+      ->type_name("LIST");
+}
+
+void refuse_empty_and_contradictory(CLI::App& app) {
+  const CLI::Validator non_empty(
+      [](std::string& text) {
+        return text.empty() ? std::string(
+                                  "an empty value is not allowed (give a value or leave "
+                                  "the flag out)")
+                            : std::string();
+      },
+      "");
+  for (CLI::Option* option : app.get_options())
+    if (option->get_expected_min() > 0) option->check(non_empty);
+  CLI::Option* db = app.get_option_no_throw("--db");
+  CLI::Option* no_db = app.get_option_no_throw("--no-db");
+  if (db && no_db) db->excludes(no_db);
+  for (CLI::App* sub : app.get_subcommands({})) refuse_empty_and_contradictory(*sub);
+}
+
+}  // namespace rockcal::cli
