@@ -151,6 +151,21 @@ int execute(const CalibrateArgs& a) {
     probe.source = a.rock;
     validate_scene(probe);
   }
+  req.workers = a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  {
+    // A budget must hold the first batch, or the calibration could only overspend it or run
+    // nothing: refused before the store or --out is touched.
+    const calibrate::BatchPlan first = calibrate::minimum_batch(rock, req.workers);
+    if (rock.budget_runs < first.ucs + first.tension)
+      throw InputError(fmt::format(
+          "{} = {} cannot hold one batch: a batch is at least {} UCS + {} tension tests ({} "
+          "runs{}); raise the budget to at least {} or lower the realisations",
+          a.budget_runs ? std::string("--budget-runs") : a.rock + ": calibration.budget_runs",
+          rock.budget_runs, first.ucs, first.tension, first.ucs + first.tension,
+          rock.realisations == 0 ? fmt::format(", realisations auto on {} workers", req.workers)
+                                 : std::string(),
+          first.ucs + first.tension));
+  }
   // Under mpirun every rank got here with the same validated input; rank 0 alone writes files and
   // the store, the others compute runs and follow the same loop (calibrate/cluster.hpp).
   calibrate::Cluster& cluster = calibrate::Cluster::get();
@@ -164,7 +179,7 @@ int execute(const CalibrateArgs& a) {
         {"calibration.json", "calibration_history.csv", "calibration_error_vs_time.svg"});
   req.store_path = a.no_db ? std::string() : (a.db.empty() ? db::RunStore::default_path() : a.db);
   if (!req.store_path.empty() && coordinator) db::RunStore check_store(req.store_path);
-  req.workers = a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+
   req.force = a.force;
   req.progress = !a.no_progress && !a.json;
   const bool talk = !a.json && coordinator;
@@ -319,13 +334,13 @@ void add_calibrate_command(CLI::App& app) {
       "calibrate", "Flat-joint micro-parameters for a rock, verified by numerical lab tests");
   c->add_option("--rock", a->rock, "rock TOML (data/rocks/*.toml; format in docs/rocks.md)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(existing_input_file());
   c->add_option("--coefficients", a->coefficients,
                 "relations TOML (default: rockcal's own, built in from "
                 "data/coefficients/rockcal_wd45.toml; the thesis': data/coefficients/paper.toml)")
-      ->check(CLI::ExistingFile);
+      ->check(existing_input_file());
   c->add_option("--scene", a->scene, "scene TOML for loading/run options (default: built-in)")
-      ->check(CLI::ExistingFile);
+      ->check(existing_input_file());
   c->add_option("--tol", a->tol, "relative tolerance on each mean (default: rock file, 0.02)");
   c->add_option("--ucs-tol", a->ucs_tol,
                 "UCS's own tolerance (default: rock file's ucs_tolerance, else --tol)");

@@ -37,6 +37,7 @@ struct EnvelopeArgs {
   double E_star_GPa = 20.0;  // Table 3.4 base point
   double t_MPa = 4.0;
   int jobs = 0;
+  std::uint64_t max_points = 1000;  // grid points x seeds; each point is a UCS and a tension run
   std::string out_dir = "out/envelope";
   std::string db;
   bool no_db = false;
@@ -71,6 +72,15 @@ int execute(const EnvelopeArgs& a) {
   if (!(a.t_MPa > 0 && a.t_MPa <= 1e4))
     throw InputError(fmt::format("--t = {} is outside the allowed range (0, 10000] MPa", a.t_MPa));
   if (a.jobs < 0 || a.jobs > 1024) throw InputError("--jobs must be in [0, 1024]");
+  // The grid multiplies: cap it before anything runs, as the model commands cap their rows.
+  const double grid = double(a.k_star.size()) * double(a.c_over_t.size()) *
+                      double(a.phi_b_deg.size()) * double(a.seeds);
+  if (grid > double(a.max_points))
+    throw InputError(fmt::format(
+        "the envelope grid has {:.0f} points ({} k* x {} c/t x {} phi_b x {} seeds, {:.0f} DEM "
+        "runs), more than --max-points {}; raise --max-points (up to 1000000) to run it",
+        grid, a.k_star.size(), a.c_over_t.size(), a.phi_b_deg.size(), a.seeds, 2 * grid,
+        a.max_points));
   Scene base = a.scene_path.empty() ? Scene{} : read_scene(a.scene_path);
   check_output_dir("--out", a.out_dir);
   base.specimen.width_over_d = a.width_over_d;
@@ -216,7 +226,7 @@ void add_envelope_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "envelope", "Map the UCS/TS, E/E* and nu the flat-joint model reaches over k*, c/t, phi_b");
   cmd->add_option("--scene", args->scene_path, "base scene (default: built-in defaults)")
-      ->check(CLI::ExistingFile);
+      ->check(existing_input_file());
   cmd->add_option("--wd", args->width_over_d, "w/d of the specimens (default 20)");
   cmd->add_option("--seeds", args->seeds, "realisations per point (default 1)")
       ->check(integer_in(1, 100));
@@ -227,6 +237,9 @@ void add_envelope_command(CLI::App& app) {
   cmd->add_option("--t", args->t_MPa, "bond tensile strength t [MPa] (default 4, Table 3.4)");
   cmd->add_option("--jobs", args->jobs, "runs in parallel (default: one per core)")
       ->check(integer_in(0, 1024));
+  cmd->add_option("--max-points", args->max_points,
+                  "largest grid (k* x c/t x phi_b x seeds) run without asking (default 1000)")
+      ->check(integer_in(1, 1000000));
   cmd->add_option("--out", args->out_dir, "output directory (default out/envelope)");
   cmd->add_option("--db", args->db, "run store (default $ROCKCAL_DB or ./rockcal.db)");
   cmd->add_flag("--no-db", args->no_db, "do not use the run store (always compute)");

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "flags.hpp"
 #include "input_file.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
@@ -294,7 +295,7 @@ void add_fit_commands(CLI::App& app) {
     CLI::App* c =
         app.add_subcommand("fit", "Fit a micro-macro relation (Ceres) to a CSV or a stored study");
     c->add_option("--model", a->model, "log_linear, thesis_ucs, thesis_ucs_interaction, dif_power");
-    c->add_option("--csv", a->csv, "CSV file with a header row")->check(CLI::ExistingFile);
+    c->add_option("--csv", a->csv, "CSV file with a header row")->check(existing_input_file());
     c->add_option("--study", a->study, "stored study whose runs' results are the data");
     c->add_option("--db", a->db, "run store (default $ROCKCAL_DB or rockcal.db); stores the fit");
     c->add_option("--dataset", a->dataset, "name recorded with the stored fit");
@@ -311,13 +312,13 @@ void add_fit_commands(CLI::App& app) {
     auto a = std::make_shared<InvertArgs>();
     CLI::App* c =
         app.add_subcommand("invert", "Micro-parameters (k*, E*, t, c) for target UCS, TS, E, nu");
-    c->add_option("--rock", a->rock, "rock TOML (data/rocks/*.toml)")->check(CLI::ExistingFile);
+    c->add_option("--rock", a->rock, "rock TOML (data/rocks/*.toml)")->check(existing_input_file());
     c->add_option("--targets", a->targets, "ucs=MPa,ts=MPa,E=GPa,nu=- (override the rock file)")
         ->delimiter(',');
     c->add_option("--coefficients", a->coefficients,
                   "relations TOML (default: rockcal's own, built in from "
                   "data/coefficients/rockcal_wd45.toml; the thesis': data/coefficients/paper.toml)")
-        ->check(CLI::ExistingFile);
+        ->check(existing_input_file());
     c->add_option("--phi-b", a->phi_b,
                   "bond friction angle phi_b [deg] (default: rock file or 35)");
     c->add_option("--method", a->method, "nlopt or sequential")

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 
 #include "scene_file.hpp"
 
@@ -98,6 +99,28 @@ CLI::Option* add_integer_list(CLI::App* command, const std::string& name, std::v
           },
           description)
       ->type_name("LIST");
+}
+
+std::string missing_file_reason(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto link = fs::symlink_status(path, ec);
+  if (!fs::exists(link)) return path + ": no such file";
+  const auto target = fs::status(path, ec);
+  if (fs::is_symlink(link) && ec) {
+    if (ec == std::errc::too_many_symbolic_link_levels)
+      return path + ": a loop of symbolic links (it never reaches a file)";
+    if (ec == std::errc::no_such_file_or_directory)
+      return path + ": a symbolic link to " + fs::read_symlink(path, ec).string() +
+             ", which does not exist";
+    return path + ": cannot follow the symbolic link (" + ec.message() + ")";
+  }
+  if (!fs::exists(target)) return path + ": no such file";
+  return {};
+}
+
+CLI::Validator existing_input_file() {
+  return CLI::Validator([](std::string& path) { return missing_file_reason(path); }, "FILE");
 }
 
 void refuse_empty_and_contradictory(CLI::App& app) {

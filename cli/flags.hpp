@@ -31,6 +31,11 @@ CLI::Option* add_number_list(CLI::App* command, const std::string& name,
 CLI::Option* add_integer_list(CLI::App* command, const std::string& name, std::vector<int>& values,
                               std::uint64_t lo, std::uint64_t hi, const std::string& description);
 
+// An input file that exists (the reader checks the rest): names a dangling symlink or a loop of
+// symlinks as such, where CLI::ExistingFile says only "File does not exist".
+CLI::Validator existing_input_file();
+std::string missing_file_reason(const std::string& path);  // empty when the file exists
+
 // Over every command: an option that takes a value refuses an empty one, and --db excludes
 // --no-db where a command has both.
 void refuse_empty_and_contradictory(CLI::App& app);

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "flags.hpp"
 #include "scene_file.hpp"
 
 namespace rockcal::cli {
@@ -11,8 +12,8 @@ namespace rockcal::cli {
 std::string read_input_file(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
+  if (const std::string why = missing_file_reason(path); !why.empty()) throw InputError(why);
   const auto st = fs::status(path, ec);
-  if (!fs::exists(st)) throw InputError(path + ": no such file");
   if (!fs::is_regular_file(st))
     throw InputError(path + ": not a regular file (a folder or a device is not an input file)");
   const auto size = fs::file_size(path, ec);

@@ -20,6 +20,14 @@ std::vector<ParityCase> read_parity_cases(const std::string& path) {
     const toml::table* t = (*list)[i].as_table();
     const std::string where = fmt::format("{}: case[{}]", path, i);
     if (!t) throw InputError(where + " must be a table");
+    for (const auto& [k, v] : *t) {
+      const std::string key(k.str());
+      if (key != "name" && key != "source" && key != "scene" && key != "pfc2d")
+        throw InputError(where + ": unknown key " + key + " (allowed: name, source, scene, pfc2d)");
+    }
+    for (const char* key : {"name", "source", "scene"})
+      if (const toml::node* n = t->get(key); n && !n->is_string())
+        throw InputError(where + ": " + key + " must be a string");
     ParityCase c;
     c.name = (*t)["name"].value_or(std::string());
     c.source = (*t)["source"].value_or(std::string());
@@ -30,6 +38,20 @@ std::vector<ParityCase> read_parity_cases(const std::string& path) {
     const SceneReference& sr = c.scene.reference;
     const double from_scene[kPropertyCount] = {sr.ucs_MPa, sr.ts_MPa, sr.E_GPa, sr.nu};
     const toml::table* ref = (*t)["pfc2d"].as_table();
+    if (t->get("pfc2d") && !ref) throw InputError(where + ": pfc2d must be a table");
+    if (ref)
+      for (const auto& [k, v] : *ref) {
+        const std::string key(k.str());
+        bool known = false;
+        std::string allowed;
+        for (int p = 0; p < kPropertyCount; ++p) {
+          known |= key == kProperties[p].reference;
+          allowed += std::string(allowed.empty() ? "" : ", ") + kProperties[p].reference;
+        }
+        if (!known)
+          throw InputError(where + ": unknown key pfc2d." + key + " (allowed: " + allowed + ")");
+        if (!v.is_number()) throw InputError(where + ": pfc2d." + key + " must be a number");
+      }
     for (int k = 0; k < kPropertyCount; ++k) {
       const auto v = ref ? (*ref)[kProperties[k].reference].value<double>() : std::nullopt;
       c.reference[k] = v ? *v : from_scene[k];

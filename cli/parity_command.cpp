@@ -205,7 +205,7 @@ void add_parity_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "parity", "Run the thesis' published flat-joint cases and compare with its PFC2D results");
   cmd->add_option("--cases", args->cases_path, "case file (default data/parity/thesis.toml)")
-      ->check(CLI::ExistingFile);
+      ->check(existing_input_file());
   cmd->add_option("--seeds", args->seeds, "random realisations per case (default 3)")
       ->check(integer_in(1, 1000));
   cmd->add_flag("--quick", args->quick, "run at a small w/d (a check in minutes)");

@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "flags.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
 #include "regress_files.hpp"
@@ -208,7 +209,7 @@ void add_regress_command(CLI::App& app) {
   c->add_option("--check", a->check,
                 "instead of fitting: how well this coefficients file predicts the study's runs, "
                 "against the AAREP it reports (e.g. a fresh design: sweep design --design-seed 2)")
-      ->check(CLI::ExistingFile);
+      ->check(existing_input_file());
   c->callback([a] { execute(*a); });
 }
 

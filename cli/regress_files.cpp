@@ -76,6 +76,8 @@ regress::Relations relations_from(const toml::table& root, const std::string& pa
   r.modulus = relation(root, path, "modulus");
   r.tensile = relation(root, path, "tensile");
   r.ucs = relation(root, path, "ucs");
+  if (const toml::node* source = root.get("source"); source && !source->is_string())
+    throw InputError(path + ": source must be a string (where the coefficients come from)");
   r.source = root["source"].value_or(path);
   return r;
 }

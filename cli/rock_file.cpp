@@ -76,6 +76,29 @@ Field integer_or_auto(int& target, int lo, int hi) {
   }};
 }
 
+// A name shown in reports, study names and plots: a visible character at least, no control
+// characters (an SVG title may not hold them), at most 200 bytes.
+Field name_text(std::string& target) {
+  return {[&target](const toml::node& n, const std::string& w) {
+            const auto v = n.value<std::string>();
+            if (!v || !n.is_string()) throw InputError(w + " must be a string");
+            for (unsigned char c : *v)
+              if (c < 0x20 || c == 0x7f)
+                throw InputError(fmt::format(
+                    "{} holds a control character (U+{:04X}); a name is printed in reports, "
+                    "study names and plots, so use visible characters only",
+                    w, unsigned(c)));
+            if (v->find_first_not_of(" \t") == std::string::npos)
+              throw InputError(w +
+                               " is blank; give the rock a name (it names the study and "
+                               "the report)");
+            if (v->size() > 200)
+              throw InputError(fmt::format("{} has {} bytes, at most 200", w, v->size()));
+            target = *v;
+          },
+          true};
+}
+
 Field text(std::string& target, bool required = false) {
   return {[&target](const toml::node& n, const std::string& w) {
             const auto v = n.value<std::string>();
@@ -115,14 +138,26 @@ calibrate::Rock read_rock(const std::string& path) {
   const toml::table root = parse_toml_file(path);
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
-    if (key != "rock" && key != "target" && key != "fixed" && key != "structure" &&
-        key != "calibration")
-      throw InputError(path + ": unknown table [" + key +
-                       "] (allowed: rock, target, fixed, structure, calibration)");
+    if (key == "rock" || key == "target" || key == "fixed" || key == "structure" ||
+        key == "calibration")
+      continue;
+    if (!v.is_table()) {
+      // A key above every table: say where keys go, and where this one likely belongs.
+      const std::string hint = key == "seed" || key == "first_seed"
+                                   ? " (the first specimen seed is calibration.first_seed)"
+                               : key == "name" ? " (the rock's name is rock.name)"
+                                               : "";
+      throw InputError(path + ": key " + key +
+                       " is outside every table; a rock file holds only the tables [rock], "
+                       "[target], [fixed], [structure] and [calibration]" +
+                       hint);
+    }
+    throw InputError(path + ": unknown table [" + key +
+                     "] (allowed: rock, target, fixed, structure, calibration)");
   }
   calibrate::Rock r;
   r.name = path;
-  read_table(root, path, "rock", {{"name", text(r.name, true)}, {"source", text(r.source)}}, true);
+  read_table(root, path, "rock", {{"name", name_text(r.name)}, {"source", text(r.source)}}, true);
   std::string ts_test = "direct_tension";
   auto& t = r.target;
   read_table(root, path, "target",
@@ -153,6 +188,17 @@ calibrate::Rock read_rock(const std::string& path) {
               {"radius_ratio", number(r.radius_ratio, "[]", 1, 10)},
               {"porosity", number(r.porosity, "()", 0, 0.5)}},
              false);
+  // The specimen's shape in the rock file's own keys (the scene checks it again, in its keys).
+  if (!(r.height_mm / r.width_mm >= 0.2 && r.height_mm / r.width_mm <= 20.0))
+    throw InputError(fmt::format(
+        "{}: structure.height_mm / structure.width_mm = {:g} / {:g} = {:g} is outside the "
+        "allowed range [0.2, 20]",
+        path, r.height_mm, r.width_mm, r.height_mm / r.width_mm));
+  if (!(r.width_mm >= 1.0 && r.height_mm >= 1.0 && r.width_mm <= 1e4 && r.height_mm <= 1e4))
+    throw InputError(fmt::format(
+        "{}: structure.width_mm = {:g} and structure.height_mm = {:g} must each be in [1, 10000] "
+        "mm (a lab specimen)",
+        path, r.width_mm, r.height_mm));
   read_table(root, path, "calibration",
              {{"tolerance", number(r.tolerance, "[]", 1e-4, 0.5)},
               {"ucs_tolerance", optional_number(r.ucs_tolerance, "[]", 1e-4, 0.5)},

@@ -252,7 +252,7 @@ void add_run_command(CLI::App& app) {
                                      "Run a lab test (UCS, direct tension or both) on a "
                                      "freshly generated specimen");
   cmd->add_option("--scene", args->scene_path, "scene TOML file (see README); defaults if absent")
-      ->check(CLI::ExistingFile);
+      ->check(existing_input_file());
   cmd->add_option("--test", args->test, "ucs, tension or both (default: the scene's test.kind)")
       ->check(CLI::IsMember({"ucs", "tension", "both"}));
   cmd->add_option("--out", args->out_dir, "output directory for CSV/SVG/VTK/JSON");

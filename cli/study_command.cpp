@@ -152,7 +152,7 @@ void add_study_command(CLI::App& app) {
   CLI::App* c = study->add_subcommand(
       "cost", "error against run time: loading velocity, w/d, realisations, density scaling");
   c->add_option("--scene", a->scene, "reference rock (default: the Table 3.4 base point)")
-      ->check(CLI::ExistingFile);
+      ->check(existing_input_file());
   c->add_option("--wd", a->width_over_d, "w/d of the base point (default 30)");
   c->add_option("--realisations", a->options.base_realisations,
                 "specimens per setting of velocity, w/d and density scaling (default 3)")

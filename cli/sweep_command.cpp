@@ -270,7 +270,7 @@ void add_sweep_command(CLI::App& app) {
               : k == "elements"   ? "N_r 1..6 (Table 3.2)"
                                   : "Latin-hypercube design over k*, E*, t, c/t, phi_b");
     c->add_option("--scene", a->scene, "base scene (default: the Table 3.4 base point)")
-        ->check(CLI::ExistingFile);
+        ->check(existing_input_file());
     c->add_option("--wd", a->width_over_d, "w/d of the specimens (default 20; resolution: n/a)");
     c->add_option("--realisations", a->realisations, "specimens per point")
         ->check(integer_in(1, 100));

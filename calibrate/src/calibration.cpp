@@ -320,8 +320,10 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
       db::RunStore store(req.store_path);
       nlohmann::json spec{
           {"rock", rock.name}, {"tolerance", rock.tolerance}, {"realisations", rock.realisations}};
-      store.create_study(study, spec.dump());
+      // Two calibrations of one rock started in the same second get two studies, not one.
+      study = store.create_new_study(study, spec.dump()).second;
     }
+    if (cluster.distributed()) cluster.broadcast_bytes(study);
     rep.study = study;
   }
   const BatchPlan minimum = minimum_batch(rock, req.workers);

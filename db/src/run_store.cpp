@@ -532,6 +532,22 @@ long RunStore::create_study(const std::string& name, const std::string& spec) {
   });
 }
 
+std::pair<long, std::string> RunStore::create_new_study(const std::string& name,
+                                                        const std::string& spec) {
+  return transaction([&] {
+    for (int n = 1;; ++n) {
+      const std::string candidate = n == 1 ? name : name + "#" + std::to_string(n);
+      Statement f(db_, "SELECT 1 FROM studies WHERE name = ?1");
+      f.bind(1, candidate);
+      if (f.step()) continue;
+      Statement s(db_, "INSERT INTO studies (name, spec, created_at) VALUES (?1, ?2, ?3)");
+      s.bind(1, candidate).bind(2, spec).bind(3, now_utc());
+      s.step();
+      return std::make_pair(long(sqlite3_last_insert_rowid(db_)), candidate);
+    }
+  });
+}
+
 void RunStore::add_to_study(long study_id, const std::string& key) {
   transaction([&] {
     Statement s(db_, "INSERT OR IGNORE INTO study_runs (study_id, run_key) VALUES (?1, ?2)");

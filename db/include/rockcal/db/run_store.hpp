@@ -10,6 +10,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 struct sqlite3;
@@ -103,6 +104,9 @@ class RunStore {
   std::optional<long> find_study(const std::string& name) const;
 
   long create_study(const std::string& name, const std::string& spec);  // existing id if present
+  // A study of its own: `name`, or `name#2`, `name#3`, ... when that is taken (one transaction,
+  // so two processes never get the same one). Returns its id and name.
+  std::pair<long, std::string> create_new_study(const std::string& name, const std::string& spec);
   void add_to_study(long study_id, const std::string& run_key);
   std::vector<std::string> study_runs(long study_id) const;
 
