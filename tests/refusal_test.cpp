@@ -22,10 +22,14 @@ namespace fs = std::filesystem;
 struct Refusal {
   const char* name;
   const char* args;             // {db} store, {out} output folder, {in} the case's input file,
-                                // {dir} the case folder, {data} the shipped data folder
+                                // {dir} the case folder, {data} the shipped data folder, {new} a
+                                // folder that does not exist (and must not after the refusal),
+                                // {damaged5} / {damaged1} a store of 60 runs with 16 bytes of
+                                // 0xff at the start of every fifth page / of one page
   const char* fragment;         // must appear in stdout + stderr
   const char* input = nullptr;  // contents of {in}
   int exit_code = 3;
+  const char* link_to = nullptr;  // {dir}/link is made a symbolic link to this
 };
 
 const char* const kScene = "[specimen]\nwidth_over_d = 8.0\n";
@@ -57,6 +61,22 @@ const Refusal kCases[] = {
   {"run_db_is_a_folder", "run --scene {in} --db {out}", "is a folder", kScene},
   {"run_db_not_sqlite", "run --db {in}", "not a SQLite database", "this is not a database\n"},
   {"run_db_damaged", "run --db {in}", "damaged", "SQLite format 3\0garbage garbage garbage garbage"},
+  // a store with damaged interior pages: refused at open by its quick check, before any write
+  {"run_db_damaged_pages", "run --wd 6 --db {damaged5} --out {new}", "damaged"},
+  {"sweep_db_damaged_pages", "sweep design --wd 6 --count 2 --db {damaged5} --out {new}", "damaged"},
+  {"sweep_db_one_damaged_page", "sweep design --wd 6 --count 2 --db {damaged1} --out {new}", "damaged"},
+  {"envelope_db_damaged_pages", "envelope --wd 6 --k-star 2 --c-over-t 2 --phi-b 30 --db {damaged5} --out {new}", "damaged"},
+  {"calibrate_db_damaged_pages", "calibrate --rock {data}/rocks/granite.toml --wd 6 --db {damaged5} --out {new}", "damaged"},
+  {"regress_db_damaged_pages", "regress --study sweep/design --db {damaged5} --out {new}/c.toml", "damaged"},
+  {"fit_db_damaged_pages", "fit --study sweep/design --y nu --db {damaged5} --out {new}", "damaged"},
+  // stores the file system says no to, in its words
+  {"run_db_proc_file", "run --wd 6 --db /proc/self/status --out {new}", "kernel's /proc"},
+  {"run_db_proc_new", "run --wd 6 --db /proc/x.db --out {new}", "kernel's /proc"},
+  {"run_db_dangling_link", "run --wd 6 --db {dir}/link --out {new}", "symbolic link to nowhere, which does not exist", nullptr, 3, "nowhere"},
+  {"run_db_empty", "run --wd 6 --db '' --out {new}", "--db: an empty value"},
+  {"run_db_and_no_db", "run --wd 6 --db {db} --no-db --out {new}", "--db excludes --no-db"},
+  {"run_db_read_only_folder", "run --wd 6 --db {dir}/ro/store.db --out {new}", "its folder"},
+  {"run_scene_link_loop", "run --scene {dir}/link --out {new}", "loop of symbolic links", nullptr, 3, "link"},
   // run: the scene file
   {"scene_missing", "run --scene {dir}/missing.toml", "missing.toml"},
   {"scene_dev_zero", "run --scene /dev/zero", "/dev/zero"},
@@ -165,6 +185,8 @@ const Refusal kCases[] = {
   {"parity_cases_bad", "parity --cases {in} --out {out}", "[[case]]", "x = 1\n"},
   {"parity_cases_dev_zero", "parity --cases /dev/zero --out {out}", "/dev/zero"},
   {"parity_db_not_sqlite", "parity --cases {data}/parity/thesis.toml --db {in} --out {out}", "not a SQLite database", "plain text\n"},
+  {"parity_db_refused_leaves_no_out", "parity --cases {data}/parity/thesis.toml --db {in} --out {new}", "not a SQLite database", "plain text\n"},
+  {"parity_case_unknown_key", "parity --cases {in} --db {db} --out {new}", "unknown key seeds", "[[case]]\nname = \"a\"\nscene = \"a.toml\"\nseeds = 3\n"},
   // calibrate: flags, rock files, the store, and a target the model cannot reach
   {"calibrate_no_rock", "calibrate --out {out}", "--rock"},
   {"calibrate_rock_missing", "calibrate --rock {dir}/none.toml --out {out}", "none.toml"},
@@ -184,6 +206,18 @@ const Refusal kCases[] = {
   {"calibrate_rock_structure", "calibrate --rock {in} --out {out}", "structure.width_over_d = 1", ROCK_HEAD ROCK_TARGETS "[structure]\nwidth_over_d = 1.0\n"},
   {"calibrate_rock_phi_b", "calibrate --rock {in} --out {out}", "fixed.phi_b_deg = 90", ROCK_HEAD ROCK_TARGETS "[fixed]\nphi_b_deg = 90.0\n"},
   {"calibrate_tol_nan", "calibrate --rock {in} --tol nan --out {out}", "--tol", kRock},
+  {"calibrate_tol_empty", "calibrate --rock {in} --tol '' --db {db} --out {new}", "--tol: an empty value", kRock},
+  {"calibrate_budget_below_one_batch", "calibrate --rock {in} --realisations 2 --budget-runs 7 --db {db} --out {new}", "--budget-runs = 7 cannot hold one batch: a batch is at least 2 UCS + 6 tension tests", kRock},
+  {"calibrate_rock_budget_below_one_batch", "calibrate --rock {in} --db {db} --out {new}", "calibration.budget_runs = 5 cannot hold one batch", ROCK_HEAD ROCK_TARGETS "[calibration]\nrealisations = 2\nbudget_runs = 5\n"},
+  {"calibrate_rock_name_empty", "calibrate --rock {in} --db {db} --out {new}", "rock.name is blank", "[rock]\nname = \"\"\n[target]\n" ROCK_TARGETS},
+  {"calibrate_rock_name_blank", "calibrate --rock {in} --db {db} --out {new}", "rock.name is blank", "[rock]\nname = \"   \"\n[target]\n" ROCK_TARGETS},
+  {"calibrate_rock_name_control", "calibrate --rock {in} --db {db} --out {new}", "rock.name holds a control character (U+0007)", "[rock]\nname = \"a\\u0007b\"\n[target]\n" ROCK_TARGETS},
+  {"calibrate_rock_top_level_seed", "calibrate --rock {in} --db {db} --out {new}", "key seed is outside every table", "seed = 3\n" ROCK_HEAD ROCK_TARGETS},
+  {"calibrate_rock_width_tiny", "calibrate --rock {in} --db {db} --out {new}", "structure.height_mm / structure.width_mm", ROCK_HEAD ROCK_TARGETS "[structure]\nwidth_mm = 1e-6\n"},
+  {"calibrate_realisations_too_big", "calibrate --rock {in} --realisations 4294967298 --db {db} --out {new}", "4294967298 must be an integer in [1, 100]", kRock},
+  {"calibrate_store_refused_leaves_no_out", "calibrate --rock {in} --db {dir}/no/such/store.db --out {new}", "does not exist", kRock},
+  {"calibrate_unwritable_report", "calibrate --rock {in} --wd 6 --db {db} --out {out}", "calibration.json exists and cannot be overwritten", kRock},
+  {"calibrate_unreachable_leaves_no_out", "calibrate --rock {in} --db {db} --out {new}", "outside what the model produces", ROCK_HEAD "ucs_MPa = 100.0\nts_MPa = 10.0\nE_GPa = 30.0\nnu = 0.45\n", 4},
   {"calibrate_realisations_zero", "calibrate --rock {in} --realisations 0 --out {out}", "--realisations", kRock},
   {"calibrate_budget_runs", "calibrate --rock {in} --budget-runs 1 --out {out}", "--budget-runs", kRock},
   {"calibrate_budget_minutes", "calibrate --rock {in} --budget-minutes -1 --out {out}", "--budget-minutes", kRock},
@@ -203,12 +237,22 @@ const Refusal kCases[] = {
   {"sweep_jobs", "sweep elements --jobs -2 --out {out}", "--jobs"},
   {"sweep_scene_bad", "sweep elements --scene {in} --out {out}", "flat_joint.friction", "[flat_joint]\nfriction = -1.0\n"},
   {"sweep_db_not_sqlite", "sweep elements --db {in} --out {out}", "not a SQLite database", "plain text\n"},
+  {"sweep_db_refused_leaves_no_out", "sweep elements --db {in} --out {new}", "not a SQLite database", "plain text\n"},
+  {"sweep_design_seed_negative", "sweep design --design-seed -1 --db {db} --out {new}", "--design-seed: -1 must be an integer"},
+  {"sweep_design_seed_wraps", "sweep design --design-seed 18446744073709551616 --db {db} --out {new}", "--design-seed: 18446744073709551616 must be an integer"},
+  {"sweep_design_realisations_zero", "sweep design --realisations 0 --db {db} --out {new}", "--realisations: 0 must be an integer in [1, 100]"},
+  {"sweep_resolution_realisations_zero", "sweep resolution --realisations 0 --db {db} --out {new}", "--realisations: 0 must be an integer in [1, 100]"},
+  {"sweep_sensitivity_realisations_zero", "sweep sensitivity --realisations 0 --db {db} --out {new}", "--realisations: 0 must be an integer in [1, 100]"},
+  {"sweep_design_count_too_big", "sweep design --count 99999999999999999999 --db {db} --out {new}", "--count: 99999999999999999999 must be an integer in [2, 10000]"},
+  {"sweep_wd_list_empty_item", "sweep resolution --w-over-d 6,,8 --db {db} --out {new}", "--w-over-d 6,,8: item 2 is empty"},
+  {"sweep_wd_list_empty", "sweep resolution --w-over-d '' --db {db} --out {new}", "--w-over-d: an empty value"},
   {"regress_no_study", "regress --out {out}/c.toml", "--study"},
   {"regress_study_missing", "regress --study nosuch --db {db} --out {out}/c.toml", "no such study"},
   {"regress_store_missing", "regress --study s --db {dir}/none.db --out {out}/c.toml", "no such run store"},
   {"coefficients_aarep_negative", "invert --targets ucs=50,ts=4,E=11,nu=0.2 --coefficients {in}", "ucs.aarep_percent", "[poisson]\nmodel = \"log_linear\"\ncoefficients = [0.158, 0.042]\n[modulus]\nmodel = \"log_linear\"\ncoefficients = [-0.2, 1.1]\n[tensile]\nmodel = \"log_linear\"\ncoefficients = [-0.09, 0.72]\n[ucs]\nmodel = \"thesis_ucs\"\ncoefficients = [-0.07, 0.35, 0.14, 1.67, 0.75]\naarep_percent = -1.0\n"},
   {"coefficients_r2_text", "invert --targets ucs=50,ts=4,E=11,nu=0.2 --coefficients {in}", "ucs.r2", "[poisson]\nmodel = \"log_linear\"\ncoefficients = [0.158, 0.042]\n[modulus]\nmodel = \"log_linear\"\ncoefficients = [-0.2, 1.1]\n[tensile]\nmodel = \"log_linear\"\ncoefficients = [-0.09, 0.72]\n[ucs]\nmodel = \"thesis_ucs\"\ncoefficients = [-0.07, 0.35, 0.14, 1.67, 0.75]\nr2 = \"good\"\n"},
   {"coefficients_observations_zero", "calibrate --rock {data}/rocks/granite.toml --coefficients {in} --out {out}", "ucs.observations", "[poisson]\nmodel = \"log_linear\"\ncoefficients = [0.158, 0.042]\n[modulus]\nmodel = \"log_linear\"\ncoefficients = [-0.2, 1.1]\n[tensile]\nmodel = \"log_linear\"\ncoefficients = [-0.09, 0.72]\n[ucs]\nmodel = \"thesis_ucs\"\ncoefficients = [-0.07, 0.35, 0.14, 1.67, 0.75]\nobservations = 0\n"},
+  {"coefficients_source_number", "invert --targets ucs=50,ts=4,E=11,nu=0.2 --coefficients {in}", "source must be a string", "source = 5\n[poisson]\nmodel = \"log_linear\"\ncoefficients = [0.158, 0.042]\n[modulus]\nmodel = \"log_linear\"\ncoefficients = [-0.2, 1.1]\n[tensile]\nmodel = \"log_linear\"\ncoefficients = [-0.09, 0.72]\n[ucs]\nmodel = \"thesis_ucs\"\ncoefficients = [-0.07, 0.35, 0.14, 1.67, 0.75]\n"},
   {"regress_check_missing", "regress --study s --db {db} --check {dir}/none.toml", "none.toml"},
   // study cost
   {"cost_wd", "study cost --wd 1 --out {out}", "--wd"},
@@ -218,6 +262,7 @@ const Refusal kCases[] = {
   {"cost_wd_list", "study cost --w-over-d 1,10 --out {out}", "--w-over-d"},
   {"cost_seeds_zero", "study cost --seeds 0,3 --out {out}", "--seeds"},
   {"cost_density_below_one", "study cost --density-scaling 0.5,1 --out {out}", "--density-scaling"},
+  {"cost_density_nan", "study cost --density-scaling nan --db {db} --out {new}", "--density-scaling nan: \"nan\" is not a finite number"},
   {"cost_scene_bad", "study cost --scene {in} --out {out}", "specimen.porosity", "[specimen]\nporosity = 0.9\n"},
   {"cost_db_not_sqlite", "study cost --db {in} --out {out} --wd 6 --w-over-d 5,6 --seeds 1,2", "not a SQLite database", "plain text\n"},
   {"study_no_kind", "study --out {out}", "study"},
@@ -230,6 +275,8 @@ const Refusal kCases[] = {
   {"envelope_t_zero", "envelope --t 0 --out {out}", "--t"},
   {"envelope_c_over_t_zero", "envelope --c-over-t 0 --out {out}", "--c-over-t"},
   {"envelope_scene_bad", "envelope --scene {in} --out {out}", "specimen.porosity", "[specimen]\nporosity = 0.9\n"},
+  {"envelope_grid_cap", "envelope --k-star 1,2,3,4,5,6,7,8,9,10,11 --c-over-t 1,2,3,4,5,6,7,8,9,10,11 --phi-b 0,10,20,30,40,50,60,70,80 --db {db} --out {new}", "the envelope grid has 1089 points"},
+  {"envelope_db_refused_leaves_no_out", "envelope --db {in} --out {new}", "not a SQLite database", "plain text\n"},
 };
 // clang-format on
 
@@ -243,10 +290,16 @@ std::string slurp(const fs::path& p) {
 // Every file below dir with its contents: what "unchanged" is compared on.
 std::map<std::string, std::string> snapshot(const fs::path& dir) {
   std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    const std::string rel = fs::relative(e.path(), dir).string();
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec);
+       it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    const fs::path& p = it->path();
+    const std::string rel = p.lexically_relative(dir).string();
     if (rel == "stdout" || rel == "stderr") continue;
-    files[rel] = e.is_regular_file() ? slurp(e.path()) : std::string("<folder>");
+    const auto st = fs::symlink_status(p, ec);  // a symbolic link (a loop too) is not followed
+    files[rel] = fs::is_symlink(st)        ? "<link to " + fs::read_symlink(p, ec).string() + ">"
+                 : fs::is_regular_file(st) ? slurp(p)
+                                           : std::string("<folder>");
   }
   return files;
 }
@@ -270,6 +323,29 @@ class Refusals : public ::testing::TestWithParam<Refusal> {
     r.status = "completed";
     r.results["UCS_MPa"] = 50.0;
     store.insert(r);
+    // A store of more than 50 pages (60 runs with a 16 kB curve each), then two damaged copies:
+    // 16 bytes of 0xff at the start of every fifth page, and of page 40 alone.
+    const fs::path big = seed_store_ / "big.db";
+    {
+      rockcal::db::RunStore many(big.string());
+      for (int i = 0; i < 60; ++i) {
+        rockcal::db::RunRecord run = r;
+        run.key = rockcal::db::run_key("big", std::uint64_t(i), "test");
+        run.curves.push_back({"stress_strain", {"a", "b"}, std::vector<double>(2000, 1.0 * i)});
+        many.insert(run);
+      }
+    }  // the last connection closed: the WAL is checkpointed into the file
+    const auto pages = fs::file_size(big) / 4096;
+    ASSERT_GT(pages, 50u);
+    for (const auto& [name, every] :
+         {std::pair<const char*, int>{"damaged5.db", 5}, {"damaged1.db", 0}}) {
+      fs::copy_file(big, seed_store_ / name);
+      std::fstream f(seed_store_ / name, std::ios::in | std::ios::out | std::ios::binary);
+      for (std::uintmax_t page = every ? 5 : 40; page <= pages; page += every ? every : pages) {
+        f.seekp(std::streamoff((page - 1) * 4096));
+        f << std::string(16, '\xff');
+      }
+    }
   }
   static void TearDownTestSuite() { fs::remove_all(seed_store_); }
   static fs::path seed_store_;
@@ -296,8 +372,32 @@ TEST_P(Refusals, ExitThreeNamingTheInputAndNothingChanges) {
       f << std::string(1, '\0') << std::string(4096, 'x');
     }
   }
+  for (const char* damaged : {"damaged5", "damaged1"})
+    if (std::string(c.args).find(std::string("{") + damaged + "}") != std::string::npos)
+      fs::copy_file(seed_store_ / (std::string(damaged) + ".db"),
+                    dir / (std::string(damaged) + ".db"));
+  if (c.link_to) fs::create_symlink(c.link_to, dir / "link");
+  // Immutable files and folders (chattr +i): a write there fails even for root.
+  auto immutable = [&](const fs::path& p) {
+    return std::system(("chattr +i " + p.string() + " 2>/dev/null").c_str()) == 0;
+  };
+  std::vector<fs::path> made_immutable;
+  if (std::string(c.name) == "calibrate_unwritable_report") {
+    std::ofstream(dir / "out" / "calibration.json") << "{}\n";
+    if (!immutable(dir / "out" / "calibration.json")) GTEST_SKIP() << "no chattr +i here";
+    made_immutable.push_back(dir / "out" / "calibration.json");
+  }
+  if (std::string(c.name) == "run_db_read_only_folder") {
+    fs::create_directories(dir / "ro");
+    fs::copy_file(seed_store_ / "store.db", dir / "ro" / "store.db");
+    if (!immutable(dir / "ro")) GTEST_SKIP() << "no chattr +i here";
+    made_immutable.push_back(dir / "ro");
+  }
   std::string args = c.args;
   args = replace_all(args, "{db}", (dir / "store.db").string());
+  args = replace_all(args, "{damaged5}", (dir / "damaged5.db").string());
+  args = replace_all(args, "{damaged1}", (dir / "damaged1.db").string());
+  args = replace_all(args, "{new}", (dir / "new").string());
   args = replace_all(args, "{out}", (dir / "out").string());
   args = replace_all(args, "{in}", in);
   args = replace_all(args, "{dir}", dir.string());
@@ -312,6 +412,8 @@ TEST_P(Refusals, ExitThreeNamingTheInputAndNothingChanges) {
   EXPECT_NE(said.find(c.fragment), std::string::npos) << "expected \"" << c.fragment << "\" in:\n"
                                                       << said;
   EXPECT_EQ(snapshot(dir), before) << "the store, --out or the folder changed: " << cmd;
+  EXPECT_FALSE(fs::exists(dir / "new")) << "a refusal created --out: " << cmd;
+  for (const fs::path& p : made_immutable) std::system(("chattr -i " + p.string()).c_str());
   if (!HasFailure()) fs::remove_all(dir);
 }
 

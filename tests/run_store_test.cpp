@@ -7,10 +7,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -346,6 +348,149 @@ TEST(RunStore, StatusIsACodeWithTheReasonBesideItAndVersion1RowsAreSplit) {
   EXPECT_EQ(old->status, "unstable");
   EXPECT_EQ(old->message, "numerical instability: NaN");
   EXPECT_EQ(store.find("new")->status, "no_elastic_regime");
+}
+
+}  // namespace
+}  // namespace rockcal::db
+
+namespace rockcal::db {
+namespace {
+
+// A store of more than 50 pages, its WAL checkpointed into the file; returns its page count.
+std::uintmax_t make_large_store(const std::string& path, int runs) {
+  {
+    RunStore store(path);
+    for (int i = 0; i < runs; ++i) {
+      RunRecord r = sample(label("big", i, 0));
+      r.curves = {{"stress_strain", {"a", "b"}, std::vector<double>(2000, double(i))}};
+      store.insert(r);
+    }
+  }
+  return std::filesystem::file_size(path) / 4096;
+}
+
+void damage_pages(const std::string& path, std::uintmax_t first, std::uintmax_t every,
+                  std::uintmax_t pages) {
+  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+  for (std::uintmax_t page = first; page <= pages; page += every) {
+    f.seekp(std::streamoff((page - 1) * 4096));
+    f << std::string(16, '\xff');
+  }
+}
+
+TEST(RunStore, DamagedInteriorPagesAreRefusedAtOpenAndNothingIsWritten) {
+  // The header and schema still read; only the b-tree pages are broken. The open check finds it
+  // before anything is written, names the file and how to recover it.
+  for (const std::uintmax_t every : {5u, 0u}) {
+    const std::string path = temp_db(every ? "damaged5" : "damaged1");
+    const std::uintmax_t pages = make_large_store(path, 60);
+    ASSERT_GT(pages, 50u);
+    if (every)
+      damage_pages(path, 5, every, pages);
+    else
+      damage_pages(path, 40, pages, pages);  // one page
+    const std::string before = bytes_of(path);
+    try {
+      RunStore store(path);
+      ADD_FAILURE() << "a damaged store was opened (every " << every << ")";
+    } catch (const StoreDamagedError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(path), std::string::npos) << what;
+      EXPECT_NE(what.find("damaged"), std::string::npos) << what;
+      EXPECT_NE(what.find(".recover"), std::string::npos) << what;
+    }
+    EXPECT_EQ(bytes_of(path), before);
+    EXPECT_FALSE(std::filesystem::exists(path + "-wal"));
+  }
+}
+
+TEST(RunStore, DamageMetAfterOpenIsAStoreDamagedErrorNamingTheFile) {
+  // Damage that appears while a store is open (another process, a failing disk) is met by a
+  // statement, not by the open check: it must still be the damaged-store refusal (exit 3 with
+  // the recovery advice), not a bare SQLite error. The store is larger than SQLite's page cache
+  // (2 MB), so the reads after the damage go to the file.
+  const std::string path = temp_db("damaged_late");
+  const std::uintmax_t pages = make_large_store(path, 400);
+  RunStore store(path);
+  damage_pages(path, 5, 5, pages);
+  try {
+    for (int i = 0; i < 400; ++i) store.find(label("big", i, 0));
+    ADD_FAILURE() << "every read of a store with damaged pages succeeded";
+  } catch (const StoreDamagedError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(".recover"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RunStore, NewStudiesOfOneNameAreDistinctEvenFromConcurrentProcesses) {
+  const std::string path = temp_db("unique_studies");
+  { RunStore init(path); }
+  std::vector<pid_t> children;
+  for (int p = 0; p < 6; ++p) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      int rc = 0;
+      try {
+        RunStore store(path);
+        store.create_new_study("calibrate/r/2026-12-17T03:00:00Z", "{}");
+      } catch (...) {
+        rc = 1;
+      }
+      _exit(rc);
+    }
+    children.push_back(pid);
+  }
+  for (pid_t c : children) {
+    int status = 0;
+    waitpid(c, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
+  RunStore store(path);
+  std::set<long> ids;
+  for (int n = 1; n <= 6; ++n) {
+    const std::string name =
+        "calibrate/r/2026-12-17T03:00:00Z" + (n == 1 ? std::string() : "#" + std::to_string(n));
+    const auto id = store.find_study(name);
+    ASSERT_TRUE(id.has_value()) << name;
+    ids.insert(*id);
+  }
+  EXPECT_EQ(ids.size(), 6u);
+  EXPECT_FALSE(store.find_study("calibrate/r/2026-12-17T03:00:00Z#7").has_value());
+}
+
+TEST(RunStore, ProcessesThatCreateOneNewStoreTogetherAllSucceed) {
+  // The schema's creation and the switch to WAL meet in lock upgrades that SQLite answers with
+  // an immediate SQLITE_BUSY: the open must wait and retry like every other write.
+  for (int trial = 0; trial < 20; ++trial) {
+    const std::string path = temp_db("fresh_race_" + std::to_string(trial));
+    std::vector<pid_t> children;
+    // Every process opens at one instant: 50 ms after the last fork.
+    const auto start = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+    for (int p = 0; p < 6; ++p) {
+      const pid_t pid = fork();
+      if (pid == 0) {
+        int rc = 0;
+        while (std::chrono::steady_clock::now() < start) {
+        }
+        try {
+          RunStore store(path);
+          store.insert(sample(label("race", trial, p)));
+          store.create_study("sweep/x", "{}");
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "process %d: %s\n", p, e.what());
+          rc = 1;
+        }
+        _exit(rc);
+      }
+      children.push_back(pid);
+    }
+    for (pid_t c : children) {
+      int status = 0;
+      waitpid(c, &status, 0);
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "trial " << trial;
+    }
+    EXPECT_EQ(RunStore(path).run_count(), 6) << "trial " << trial;
+  }
 }
 
 }  // namespace
