@@ -9,6 +9,8 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -269,6 +271,26 @@ std::string unopenable_reason(const std::string& path) {
   return {};
 }
 
+// The files this process has checked (quick_check) since it started, by absolute path.
+std::mutex checked_mutex;
+std::set<std::string>& checked_files() {
+  static std::set<std::string> files;
+  return files;
+}
+std::string file_identity(const std::string& path) {
+  std::error_code ec;
+  const auto canonical = std::filesystem::weakly_canonical(path, ec);
+  return ec ? path : canonical.string();
+}
+bool first_open_in_process(const std::string& path) {
+  std::lock_guard lock(checked_mutex);
+  return checked_files().insert(file_identity(path)).second;
+}
+void forget_open(const std::string& path) {
+  std::lock_guard lock(checked_mutex);
+  checked_files().erase(file_identity(path));
+}
+
 // The first bytes of every SQLite 3 database file.
 bool has_sqlite_header(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
@@ -396,10 +418,15 @@ void RunStore::migrate() {
   // Damaged interior pages pass the header reads above and break a statement later, possibly
   // after a study row went in: check every page's structure before anything is written.
   // quick_check skips the index-content comparison of integrity_check (docs/store.md: its cost).
-  if (!fresh) {
+  // Once per process and file: a batch opens one connection per worker, and the check costs
+  // about 0.8 ms per MB (docs/store.md).
+  if (!fresh && first_open_in_process(path_)) {
     Statement q(db_, "PRAGMA quick_check(1)");
     const std::string verdict = q.step() ? q.text(0) : "no answer";
-    if (verdict != "ok") throw StoreDamagedError(damaged_store_message(path_, verdict));
+    if (verdict != "ok") {
+      forget_open(path_);
+      throw StoreDamagedError(damaged_store_message(path_, verdict));
+    }
   }
   exec("PRAGMA journal_mode=WAL");
   exec("PRAGMA foreign_keys=ON");
