@@ -444,6 +444,42 @@ TEST(StoredRuns, AReusedRunStillWritesItsSpecimenVtk) {
   fs::remove_all(dir);
 }
 
+TEST(StoredRuns, RegressIntoAnExistingFolderWritesTheFileAndPlotsInsideIt) {
+  // --out DIR (an existing folder) writes DIR/coefficients.toml with the plots beside it; the
+  // working folder gets nothing. The file is a coefficients file invert can read.
+  const fs::path dir =
+      fs::temp_directory_path() / ("rockcal_regress_dir_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "fits");
+  const std::string exe = ROCKCAL_EXE;
+  const std::string in = "cd " + dir.string() + " && ";
+  ASSERT_EQ(std::system((in + exe +
+                         " sweep design --wd 6 --count 12 --db store.db --out sweep --no-progress "
+                         ">/dev/null 2>&1")
+                            .c_str()),
+            0);
+  ASSERT_EQ(std::system((in + exe +
+                         " regress --study sweep/design/wd6/R1/n12/seed1 --db store.db --out fits "
+                         ">said 2>&1")
+                            .c_str()),
+            0)
+      << slurp(dir / "said");
+  EXPECT_TRUE(fs::is_regular_file(dir / "fits" / "coefficients.toml"));
+  for (const char* plot : {"poisson", "modulus", "tensile", "ucs"})
+    EXPECT_TRUE(fs::exists(dir / "fits" / (std::string("regress_") + plot + ".svg"))) << plot;
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_NE(e.path().extension(), ".svg") << e.path() << " landed in the working folder";
+  EXPECT_NE(slurp(dir / "said").find("wrote fits/coefficients.toml"), std::string::npos)
+      << slurp(dir / "said");
+  EXPECT_EQ(std::system((in + exe +
+                         " invert --targets ucs=50,ts=5,E=20,nu=0.2 --coefficients "
+                         "fits/coefficients.toml >/dev/null 2>&1")
+                            .c_str()) >>
+                8,
+            0);
+  fs::remove_all(dir);
+}
+
 TEST(StoredRuns, EveryRunIsInTheOneRunStudyOfItsName) {
   // `rockcal run` goes through the study path: its runs are in study run/<name>, each once, so
   // trials under one name can be listed and fitted like a sweep.
@@ -527,16 +563,38 @@ TEST(Studies, ASweepKilledMidwayResumesWithoutDuplicateOrPartialRuns) {
   fs::remove_all(dir);
 }
 
-TEST(RefusalTable, CoversEveryCommandWithAtLeastSixtyCases) {
-  std::set<std::string> commands;
+TEST(RefusalTable, EveryCommandTheExecutableListsHasItsRefusals) {
+  // The commands come from `rockcal --help`, not from a list kept here: a command added without
+  // refusal cases fails this test. Each needs three cases at least (a flag, a file or store, a
+  // range), and every case's name is its own.
+  const fs::path dir = fs::temp_directory_path() / ("rockcal_help_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  ASSERT_EQ(std::system((std::string(ROCKCAL_EXE) + " --help >" + (dir / "help").string()).c_str()),
+            0);
+  std::istringstream help(slurp(dir / "help"));
+  fs::remove_all(dir);
+  std::vector<std::string> listed;
+  bool in_list = false;
+  for (std::string line; std::getline(help, line);) {
+    if (line.rfind("Subcommands:", 0) == 0) {
+      in_list = true;
+      continue;
+    }
+    if (in_list && line.rfind("  ", 0) == 0 && line.size() > 2 && line[2] != ' ')
+      listed.push_back(line.substr(2, line.find(' ', 2) - 2));
+    else if (in_list && !line.empty() && line[0] != ' ')
+      break;
+  }
+  ASSERT_GE(listed.size(), 10u) << "the help lists no commands";
+  std::map<std::string, int> cases;
+  std::set<std::string> names;
   for (const Refusal& c : kCases) {
     const std::string a = c.args;
-    commands.insert(a.substr(0, a.find(' ')));
+    ++cases[a.substr(0, a.find(' '))];
+    EXPECT_TRUE(names.insert(c.name).second) << "two cases are called " << c.name;
   }
-  EXPECT_GE(std::size(kCases), 60u);
-  for (const char* command : {"run", "bench", "jaeger", "damage", "dynamic", "fit", "invert",
-                              "parity", "envelope", "calibrate", "sweep", "regress", "study"})
-    EXPECT_TRUE(commands.count(command)) << command;
+  for (const std::string& command : listed)
+    EXPECT_GE(cases[command], 3) << command << " has " << cases[command] << " refusal cases";
 }
 
 }  // namespace

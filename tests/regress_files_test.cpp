@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <map>
+#include <vector>
 
 #include "plot.hpp"
 #include "rock_file.hpp"
@@ -148,23 +151,60 @@ TEST(Plot, CoincidingCurvesAreSaidToCoincide) {
   EXPECT_NE(svg.find("stroke-dasharray"), std::string::npos);
 }
 
+// The numbers of each [table] of a coefficients file read straight from its text, line by line,
+// without toml++ or the relations reader: an independent account of what the file says.
+struct TextTable {
+  std::string model;
+  std::vector<double> coefficients;
+  double aarep_percent = NAN;
+};
+std::map<std::string, TextTable> tables_in_text(const std::string& path) {
+  std::ifstream f(path);
+  std::map<std::string, TextTable> out;
+  std::string table, line;
+  while (std::getline(f, line)) {
+    if (line.rfind("[", 0) == 0) {
+      table = line.substr(1, line.find(']') - 1);
+      continue;
+    }
+    const auto eq = line.find(" = ");
+    if (table.empty() || eq == std::string::npos) continue;
+    const std::string key = line.substr(0, eq), value = line.substr(eq + 3);
+    if (key == "model") out[table].model = value.substr(1, value.size() - 2);
+    if (key == "aarep_percent") out[table].aarep_percent = std::strtod(value.c_str(), nullptr);
+    if (key == "coefficients") {
+      const char* p = value.c_str() + 1;
+      for (char* end = nullptr;; p = end + 1) {
+        const double v = std::strtod(p, &end);
+        if (end == p) break;
+        out[table].coefficients.push_back(v);
+        if (*end != ',') break;
+      }
+    }
+  }
+  return out;
+}
+
 TEST(DefaultRelations, AreTheShippedFileBuiltIn) {
   // calibrate and invert default to rockcal's own relations, compiled in from the data file so
-  // the executable works outside the tree: they must be that file, number for number.
+  // the executable works outside the tree: they must be that file's numbers, as its text gives
+  // them (a stale built-in copy, or a reader that drops or rounds a coefficient, fails here).
   const regress::Relations built_in = default_relations();
-  const regress::Relations shipped =
-      read_relations(std::string(ROCKCAL_DATA_DIR) + "/coefficients/rockcal_wd45.toml");
-  const regress::Relation* a[] = {&built_in.poisson, &built_in.modulus, &built_in.tensile,
-                                  &built_in.ucs};
-  const regress::Relation* b[] = {&shipped.poisson, &shipped.modulus, &shipped.tensile,
-                                  &shipped.ucs};
-  for (int k = 0; k < 4; ++k) {
-    EXPECT_EQ(a[k]->model, b[k]->model);
-    EXPECT_EQ(a[k]->coefficients, b[k]->coefficients);
-    ASSERT_TRUE(std::isfinite(a[k]->reported_aarep));  // the fit quality travels with them
-    EXPECT_EQ(a[k]->reported_aarep, b[k]->reported_aarep);
+  const std::string path = std::string(ROCKCAL_DATA_DIR) + "/coefficients/rockcal_wd45.toml";
+  const auto text = tables_in_text(path);
+  const std::pair<const char*, const regress::Relation*> relations[] = {
+      {"poisson", &built_in.poisson},
+      {"modulus", &built_in.modulus},
+      {"tensile", &built_in.tensile},
+      {"ucs", &built_in.ucs}};
+  for (const auto& [table, relation] : relations) {
+    ASSERT_TRUE(text.count(table)) << table;
+    const TextTable& t = text.at(table);
+    EXPECT_EQ(relation->model, t.model) << table;
+    ASSERT_GE(t.coefficients.size(), 2u) << table;
+    EXPECT_EQ(relation->coefficients, t.coefficients) << table;
+    EXPECT_NEAR(100 * relation->reported_aarep, t.aarep_percent, 1e-9) << table;
   }
-  EXPECT_EQ(built_in.source, shipped.source);
   EXPECT_NE(built_in.source.find("rockcal regress"), std::string::npos);
 }
 
