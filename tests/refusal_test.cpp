@@ -67,8 +67,8 @@ const Refusal kCases[] = {
   {"sweep_db_one_damaged_page", "sweep design --wd 6 --count 2 --db {damaged1} --out {new}", "damaged"},
   {"envelope_db_damaged_pages", "envelope --wd 6 --k-star 2 --c-over-t 2 --phi-b 30 --db {damaged5} --out {new}", "damaged"},
   {"calibrate_db_damaged_pages", "calibrate --rock {data}/rocks/granite.toml --wd 6 --db {damaged5} --out {new}", "damaged"},
-  {"regress_db_damaged_pages", "regress --study sweep/design --db {damaged5} --out {new}/c.toml", "damaged"},
-  {"fit_db_damaged_pages", "fit --study sweep/design --y nu --db {damaged5} --out {new}", "damaged"},
+  {"regress_db_damaged_pages", "regress --study sweep/design/big --db {damaged5} --out {new}/c.toml", "damaged"},
+  {"fit_db_damaged_pages", "fit --study sweep/design/big --y nu --db {damaged5} --out {new}", "damaged"},
   // stores the file system says no to, in its words
   {"run_db_proc_file", "run --wd 6 --db /proc/self/status --out {new}", "kernel's /proc"},
   {"run_db_proc_new", "run --wd 6 --db /proc/x.db --out {new}", "kernel's /proc"},
@@ -328,11 +328,13 @@ class Refusals : public ::testing::TestWithParam<Refusal> {
     const fs::path big = seed_store_ / "big.db";
     {
       rockcal::db::RunStore many(big.string());
+      const long study = many.create_study("sweep/design/big", "{}");
       for (int i = 0; i < 60; ++i) {
         rockcal::db::RunRecord run = r;
         run.key = rockcal::db::run_key("big", std::uint64_t(i), "test");
         run.curves.push_back({"stress_strain", {"a", "b"}, std::vector<double>(2000, 1.0 * i)});
         many.insert(run);
+        many.add_to_study(study, run.key);
       }
     }  // the last connection closed: the WAL is checkpointed into the file
     const auto pages = fs::file_size(big) / 4096;
