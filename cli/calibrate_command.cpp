@@ -64,9 +64,10 @@ std::string seed_range(const std::vector<std::uint64_t>& seeds) {
 void print_population(const calibrate::CalibrationReport& rep) {
   const auto& pop = rep.population;
   std::cout << fmt::format(
-      "population estimate at the accepted proposal ({} UCS and {} tension tests, seeds {}, "
+      "population estimate at the {} proposal ({} UCS and {} tension tests, seeds {}, "
       "pooled over {} batch(es)):\n",
-      rep.ucs_tests, rep.tension_tests, seed_range(rep.verification.seeds), rep.history.size());
+      rep.untested_correction ? "corrected (untested)" : "accepted", rep.ucs_tests,
+      rep.tension_tests, seed_range(rep.verification.seeds), rep.history.size());
   std::cout << "  property      target    estimate     COV   rel. error   95 % interval         "
                "specimens  pinned\n";
   for (int k = 0; k < 4; ++k) {
@@ -315,6 +316,13 @@ int execute(const CalibrateArgs& a) {
           "phi_b = {:g} deg  mu = {:g}  N_r = {}\n",
           m.k_star, m.E_star_GPa, m.t_MPa, m.c_MPa, rock.phi_b_deg, rock.friction,
           rock.element_count);
+      if (rep.untested_correction) {
+        const auto& r = rep.last_run_micro;
+        std::cout << fmt::format(
+            "  (the corrected proposal, which ran no batch: the last batch ran at k* = {:.4f}  "
+            "E* = {:.4f} GPa  t = {:.4f} MPa  c = {:.4f} MPa)\n",
+            r.k_star, r.E_star_GPa, r.t_MPa, r.c_MPa);
+      }
     }
     std::cout << fmt::format("[{}] {} ({} runs, {:.0f} s)", rep.status, rep.message, rep.runs,
                              rep.wall_seconds);

@@ -222,18 +222,42 @@ TEST(Calibration, UnreachableTargetStopsBeforeAnyRun) {
   EXPECT_FALSE(rep.message.empty());
 }
 
-TEST(Calibration, AnEstimateOffTheTargetIsNotMet) {
+TEST(Calibration, ABudgetEndingOnACorrectionGivesTheCorrectedProposalUntested) {
+  // A synthetic target (the solver's mean at `truth` on seeds 7001-7012) and a budget of one
+  // batch: the relations' first proposal misses it, the estimate calls for a correction, and the
+  // budget ends. The reported proposal is the corrected one, said to be untested, never
+  // `calibrated`; run on fresh seeds it lands nearer the target than the proposal the batch ran.
   Rock rock = tiny_rock();
-  rock.target = {60.0, 5.0, 20.0, 0.2};
-  rock.tolerance = 1e-4;  // unreachable precision
-  rock.budget_runs = 8;   // one batch
+  const regress::MicroParameters truth{3.0, 30.0, 10.0, 40.0};
+  rock.target = solver_mean(rock, truth, 7001, 12);
+  rock.budget_runs = 8;  // one batch
   CalibrationRequest req = tiny_request(rock);
   const CalibrationReport rep = calibrate_rock(req);
-  EXPECT_EQ(rep.status, "tolerance_not_met");
-  EXPECT_EQ(rep.history.size(), 1u);
-  EXPECT_EQ(rep.runs, 8);
-  EXPECT_NE(rep.message.find("missed"), std::string::npos) << rep.message;
-  EXPECT_FALSE(rep.held_out_prediction.has_value());  // one batch: nothing was predicted
+  ASSERT_EQ(rep.history.size(), 1u);
+  ASSERT_TRUE(rep.untested_correction) << rep.history.front().decision;
+  EXPECT_EQ(rep.status, "not_pinned_down") << rep.message;
+  EXPECT_NE(rep.message.find("ran no batch"), std::string::npos) << rep.message;
+  EXPECT_FALSE(rep.last_run_micro.c_MPa == rep.verification.micro.c_MPa &&
+               rep.last_run_micro.t_MPa == rep.verification.micro.t_MPa &&
+               rep.last_run_micro.k_star == rep.verification.micro.k_star &&
+               rep.last_run_micro.E_star_GPa == rep.verification.micro.E_star_GPa);
+  EXPECT_EQ(rep.history.front().verification.micro.c_MPa, rep.last_run_micro.c_MPa);
+  // The worst property of the batch, on 12 fresh seeds at each proposal.
+  const auto& batch = rep.history.front().estimate;
+  int worst = 0;
+  for (int k = 1; k < 4; ++k)
+    if (std::fabs(batch.relative_error[k]) > std::fabs(batch.relative_error[worst])) worst = k;
+  ASSERT_GT(std::fabs(batch.relative_error[worst]), rock.tolerance) << "nothing to correct";
+  const auto target = as_array(rock.target);
+  const double before =
+      as_array(solver_mean(rock, rep.last_run_micro, 9001, 12))[worst] / target[worst] - 1;
+  const double after =
+      as_array(solver_mean(rock, rep.verification.micro, 9001, 12))[worst] / target[worst] - 1;
+  std::printf(
+      "property %d: batch %+.2f %%, fresh at the run proposal %+.2f %%, at the corrected "
+      "one %+.2f %%\n",
+      worst, 100 * batch.relative_error[worst], 100 * before, 100 * after);
+  EXPECT_LT(std::fabs(after), 0.5 * std::fabs(before));
 }
 
 TEST(Calibration, PropertyStatsUseStudentT) {

@@ -335,6 +335,7 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
   std::array<std::vector<Observation>, 4> observations;
   std::uint64_t next_seed = rock.first_seed;
   BatchPlan plan = minimum;
+  bool correction_pending = false;  // the last decision moved the proposal; no batch ran at it
   // Cost model of a batch in core-seconds: a UCS test, a tension test and a specimen's genesis
   // (one per seed: a tension test on a seed of its own pays it alone; at w/d 45 it costs as much
   // as the tension test) from the runs' own times, spread over the cores, times the ratio of the
@@ -406,6 +407,7 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
     bool correcting = false;
     for (int k = 0; k < 4; ++k)
       correcting = correcting || needs_correction(rec.estimate, k, tol[k]);
+    correction_pending = false;
     if (rec.estimate.all_pinned && rec.check_agrees) {
       rec.decision = "stop: every interval inside the tolerance, the fresh batch agreed";
     } else {
@@ -417,6 +419,7 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
           if (!needs_correction(rec.estimate, k, tol[k])) next[k] = aimed[k];
         aimed = next;
         micro = regress::invert_nlopt(req.relations, from_array(aimed), rock.phi_b_deg).micro;
+        correction_pending = true;
         // A small correction (every estimate within the tolerance) lands near: half of what the
         // estimate still needs goes to the new proposal, so that the accepted proposal's
         // estimate rests on specimens run at it, not only on specimens carried to it. A large
@@ -436,10 +439,21 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
     if (rec.estimate.all_pinned && rec.check_agrees) break;
   }
   // The accepted proposal is the last one run: the estimate is at it, and its batch (fresh seeds,
-  // predicted before it ran) is the held-out check.
+  // predicted before it ran) is the held-out check. If the budget ended right after the estimate
+  // called for a correction, the last one run is known to be off (beyond the tolerance, or
+  // significantly beyond half of it): the corrected proposal is the better answer, so it is the
+  // one reported, with the estimate the pooled model carries to it, and it is never `calibrated`
+  // (no batch ran at it).
   const IterationRecord& last = rep.history.back();
-  rep.population = last.estimate;
-  rep.verification.micro = last.verification.micro;
+  rep.last_run_micro = last.verification.micro;
+  rep.untested_correction = correction_pending;
+  PopulationReport accepted = last.estimate;
+  if (correction_pending)
+    accepted = population_at(observations,
+                             as_array(regress::predict(req.relations, micro, rock.phi_b_deg)),
+                             target, tol);
+  rep.population = accepted;
+  rep.verification.micro = correction_pending ? micro : last.verification.micro;
   rep.verification.ucs_tests = rep.ucs_tests;
   rep.verification.tension_tests = rep.tension_tests;
   rep.verification.complete = true;
@@ -453,46 +467,57 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
   }
   for (int k = 0; k < 4; ++k) {
     PropertyStats& p = rep.verification.properties[k];
-    const PopulationEstimate& e = last.estimate.estimate[k];
+    const PopulationEstimate& e = accepted.estimate[k];
     p.target = target[k];
     for (const Observation& o : observations[k]) p.values.push_back(o.measured);
     p.mean = e.mean;
     p.cov = e.cov();
-    p.relative_error = last.estimate.relative_error[k];
+    p.relative_error = accepted.relative_error[k];
     p.ci_low = e.ci_low;
     p.ci_high = e.ci_high;
     p.specimens = e.specimens;
   }
-  rep.verification.largest_error = last.estimate.largest_error;
+  rep.verification.largest_error = accepted.largest_error;
   rep.held_out = last.verification;
   rep.held_out_prediction = last.prediction;
   rep.held_out_agrees = last.prediction.has_value() && last.check_agrees;
   int worst = 0;  // the property furthest outside its tolerance
   for (int k = 1; k < 4; ++k)
-    if (std::fabs(last.estimate.relative_error[k]) / tol[k] >
-        std::fabs(last.estimate.relative_error[worst]) / tol[worst])
+    if (std::fabs(accepted.relative_error[k]) / tol[k] >
+        std::fabs(accepted.relative_error[worst]) / tol[worst])
       worst = k;
   const std::string tolerance_text = rock.tolerance_text();
   const auto interval = [&](int k) {
-    const PopulationEstimate& e = last.estimate.estimate[k];
-    return fmt::format("estimate {:+.2f} %, 95 % interval {} on {} specimens",
-                       100 * last.estimate.relative_error[k],
-                       relative_interval_text(e.ci_low, e.ci_high, target[k], e.specimens),
-                       e.specimens);
+    const PopulationEstimate& e = accepted.estimate[k];
+    return fmt::format(
+        "estimate {:+.2f} %, 95 % interval {} on {} specimens", 100 * accepted.relative_error[k],
+        relative_interval_text(e.ci_low, e.ci_high, target[k], e.specimens), e.specimens);
   };
   const std::string spent = fmt::format("{} UCS and {} tension tests in {} batch(es)",
                                         rep.ucs_tests, rep.tension_tests, rep.history.size());
-  if (!last.estimate.within) {
+  if (!accepted.within) {
     rep.status = "tolerance_not_met";
     rep.message = fmt::format(
         "{} missed: {} (tolerance {:g} %) within the budget of {} runs / {:g} "
         "min; {}",
         kPropertyNames[worst], interval(worst), 100 * tol[worst], rock.budget_runs,
         rock.budget_minutes, spent);
-  } else if (!last.estimate.all_pinned) {
+  } else if (correction_pending) {
+    std::string intervals;
+    for (int k = 0; k < 4; ++k)
+      intervals +=
+          fmt::format("{}{} {}", intervals.empty() ? "" : "; ", kPropertyNames[k], interval(k));
+    rep.status = "not_pinned_down";
+    rep.message = fmt::format(
+        "the budget ({} runs / {:g} min) ended after {}, right after the estimate called for a "
+        "correction: the proposal given is the corrected one, which ran no batch; its estimates "
+        "are the specimens of the earlier proposals carried to it by the local model ({}); "
+        "check it on fresh specimens (scripts/fresh_check.sh) or give a larger budget",
+        rock.budget_runs, rock.budget_minutes, spent, intervals);
+  } else if (!accepted.all_pinned) {
     std::string which;
     for (int k = 0; k < 4; ++k)
-      if (!last.estimate.pinned[k])
+      if (!accepted.pinned[k])
         which += fmt::format("{}{} {}", which.empty() ? "" : "; ", kPropertyNames[k], interval(k));
     rep.status = "not_pinned_down";
     rep.message = fmt::format(
@@ -618,6 +643,10 @@ std::string report_json(const CalibrationRequest& req, const CalibrationReport& 
   j["initial_proposal"] = micro_json(rep.initial.micro, rock);
   if (!rep.history.empty()) {
     j["proposal"] = micro_json(rep.verification.micro, rock);
+    // true: the budget ended right after a correction, and `proposal` is that corrected, untested
+    // proposal; `last_run_proposal` is the one the last batch ran at.
+    j["untested_correction"] = rep.untested_correction;
+    j["last_run_proposal"] = micro_json(rep.last_run_micro, rock);
     // The population estimate at the accepted proposal over every specimen run (values: each
     // specimen as measured, before the local model carried it to the accepted proposal).
     j["verification"] = verification_json(rep.verification);

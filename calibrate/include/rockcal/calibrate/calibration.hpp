@@ -132,6 +132,11 @@ struct CalibrationReport {
   int runs = 0;
   double wall_seconds = 0.0;
   std::string study;  // the study the runs were added to
+  // The budget ended right after the estimate called for a correction: the reported proposal is
+  // that corrected one (verification.micro), which ran no batch; its estimate is the pooled model
+  // carried to it. last_run_micro is the proposal the last batch ran at.
+  bool untested_correction = false;
+  regress::MicroParameters last_run_micro;
 };
 
 // The scene the rock's structure and fixed parameters define, with micro-parameters and a seed.
