@@ -39,6 +39,17 @@ struct PopulationEstimate {
 // The default prior on the slope: the DEM's sensitivity is the relations' within a factor 2.
 inline constexpr double kSlopePriorSd = 0.5;
 
+// The calibration's prior per property (UCS, TS, E, nu). Its width sets how much a specimen
+// carried from another proposal costs: the slope's share of the standard error is about
+// mean |x| slope_sd, x the log distance of the proposals, so at a 3 % correction a prior of 0.5
+// alone adds 1.5 % to the estimate's error. Where the physics or the relations' own fit bound the
+// slope, the prior is narrower: E is linear in E* at fixed k* (elasticity: b = 1 exactly), and
+// the E/E* and nu relations fit the DEM's own design runs with R^2 0.89-0.99 and AAREP 1.5-2.9 %
+// (data/coefficients/rockcal_wd45.toml); TS follows t in direct tension (TS/t fits with AAREP
+// 1.8 %), with some of c/t left out of the relation. UCS keeps the wide prior: its relation fits
+// with AAREP ~8 % and the DEM's UCS answered cohesion twice as strongly as the relation on granite.
+inline constexpr double kCalibrationSlopePriorSd[4] = {0.5, 0.3, 0.2, 0.3};
+
 // An interval from fewer specimens says nothing: with 2 the t quantile is 12.7 and the scatter
 // rests on one difference, with 1 there is no scatter at all.
 inline constexpr int kMinimumForInterval = 3;
