@@ -360,13 +360,20 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
       const auto fits = [&](const BatchPlan& p) {
         const bool is_minimum = p.ucs <= minimum.ucs && p.tension <= minimum.tension;
         const double allowed = is_minimum ? budget_seconds - now : 0.5 * (budget_seconds - now);
-        return cost(p) <= allowed && rep.runs + p.ucs + p.tension <= rock.budget_runs;
+        // 15 % over the model: a batch's wall time scatters around its prediction (coal's last
+        // batch, predicted within the 51 s left, took 55 s and ended the calibration at 605 s).
+        return 1.15 * cost(p) <= allowed && rep.runs + p.ucs + p.tension <= rock.budget_runs;
       };
       if (!fits(minimum)) break;
+      // The UCS tests shrink first: a UCS test costs 6-8 tension tests, and when the UCS interval
+      // cannot be pinned in the time left anyway, shrinking both alike starved the cheap tension
+      // tests (sandstone: wanted 432 UCS + 429 tension, ran 2 + 6, and ended with 24 TS
+      // specimens, TS interval +-2.5 %). Then the tension tests, down to the minimum.
       const BatchPlan wanted = plan;
       for (double f = 1.0; !fits(plan) && f > 0.0; f -= 0.01)
-        plan = {std::max(minimum.ucs, int(wanted.ucs * f)),
-                std::max(minimum.tension, int(wanted.tension * f))};
+        plan = {std::max(minimum.ucs, int(wanted.ucs * f)), wanted.tension};
+      for (double f = 1.0; !fits(plan) && f > 0.0; f -= 0.01)
+        plan = {minimum.ucs, std::max(minimum.tension, int(wanted.tension * f))};
     }
     IterationRecord rec;
     rec.iteration = it;
