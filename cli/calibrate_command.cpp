@@ -120,18 +120,9 @@ int execute(const CalibrateArgs& a) {
           fmt::format("--ucs-tol = {} is outside the allowed range [0.0001, 0.5]", *a.ucs_tol));
     rock.ucs_tolerance = *a.ucs_tol;
   }
-  if (a.realisations) {
-    check(
-        *a.realisations >= 1 && *a.realisations <= 100,
-        fmt::format("--realisations = {} is outside the allowed range [1, 100]", *a.realisations));
-    rock.realisations = *a.realisations;
-  }
-  if (a.budget_runs) {
-    check(
-        *a.budget_runs >= 2 && *a.budget_runs <= 100000,
-        fmt::format("--budget-runs = {} is outside the allowed range [2, 100000]", *a.budget_runs));
-    rock.budget_runs = *a.budget_runs;
-  }
+  // --realisations, --budget-runs and --threads are range-checked as text (integer_in).
+  if (a.realisations) rock.realisations = *a.realisations;
+  if (a.budget_runs) rock.budget_runs = *a.budget_runs;
   if (a.budget_minutes) {
     check(*a.budget_minutes > 0 && *a.budget_minutes <= 1e5,
           fmt::format("--budget-minutes = {} is outside the allowed range (0, 100000]",
@@ -143,7 +134,6 @@ int execute(const CalibrateArgs& a) {
           fmt::format("--wd = {} is outside the allowed range [2, 500]", *a.width_over_d));
     rock.width_over_d = *a.width_over_d;
   }
-  check(a.threads >= 0 && a.threads <= 1024, "--threads must be in [0, 1024] (0: one per core)");
   req.relations = a.coefficients.empty() ? default_relations() : read_relations(a.coefficients);
   req.base = a.scene.empty() ? Scene{} : read_scene(a.scene);
   {

@@ -64,14 +64,12 @@ int execute(const EnvelopeArgs& a) {
   check_list(a.k_star, "--k-star", 1.0, 20.0);
   check_list(a.c_over_t, "--c-over-t", 0.1, 100.0);
   check_list(a.phi_b_deg, "--phi-b", 0.0, 89.0);
-  if (a.seeds < 1 || a.seeds > 100) throw InputError("--seeds must be in [1, 100]");
   if (!(a.width_over_d >= 5 && a.width_over_d <= 200)) throw InputError("--wd must be in [5, 200]");
   if (!(a.E_star_GPa > 0 && a.E_star_GPa <= 500))
     throw InputError(
         fmt::format("--E-star = {} is outside the allowed range (0, 500] GPa", a.E_star_GPa));
   if (!(a.t_MPa > 0 && a.t_MPa <= 1e4))
     throw InputError(fmt::format("--t = {} is outside the allowed range (0, 10000] MPa", a.t_MPa));
-  if (a.jobs < 0 || a.jobs > 1024) throw InputError("--jobs must be in [0, 1024]");
   // The grid multiplies: cap it before anything runs, as the model commands cap their rows.
   const double grid = double(a.k_star.size()) * double(a.c_over_t.size()) *
                       double(a.phi_b_deg.size()) * double(a.seeds);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 
 #include "scene_file.hpp"
 
@@ -33,28 +34,32 @@ std::vector<std::string> split_items(const std::string& flag, const std::string&
   return items;
 }
 
+// The digits of text as an integer in [lo, hi]; nullopt for anything else (a sign, an exponent,
+// a fraction, a value out of range or too large for 64 bits).
+std::optional<std::uint64_t> count_in(const std::string& text, std::uint64_t lo, std::uint64_t hi) {
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < lo || v > hi)
+    return std::nullopt;
+  return v;
+}
+
+std::string not_a_count(const std::string& text, std::uint64_t lo, std::uint64_t hi) {
+  return fmt::format("{} must be an integer in [{}, {}]", text.empty() ? "''" : text, lo, hi);
+}
+
 }  // namespace
 
 std::uint64_t parse_count(const std::string& flag, const std::string& text, std::uint64_t lo,
                           std::uint64_t hi) {
-  std::uint64_t v = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < lo || v > hi)
-    throw InputError(fmt::format("{} = {} must be an integer in [{}, {}]", flag,
-                                 text.empty() ? "''" : text, lo, hi));
-  return v;
+  if (const auto v = count_in(text, lo, hi)) return *v;
+  throw InputError(flag + " = " + not_a_count(text, lo, hi));
 }
 
 CLI::Validator integer_in(std::uint64_t lo, std::uint64_t hi) {
   return CLI::Validator(
-      [lo, hi](std::string& text) -> std::string {
-        std::uint64_t v = 0;
-        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-        if (text.empty() || ec != std::errc() || end != text.data() + text.size() || v < lo ||
-            v > hi)
-          return fmt::format("{} must be an integer in [{}, {}]", text.empty() ? "''" : text, lo,
-                             hi);
-        return {};
+      [lo, hi](std::string& text) {
+        return count_in(text, lo, hi) ? std::string() : not_a_count(text, lo, hi);
       },
       fmt::format("INT in [{}, {}]", lo, hi));
 }

@@ -130,7 +130,6 @@ void run_damage(const DamageArgs& a) {
   check_flag("--ks", a.ks, "[]", 0, 1e6, "GPa/m");
   check_flag("--spacing", a.spacing, "(]", 0, 1e3, "m");
   check_flag("--max-strain", a.max_strain, "[]", 0, 1);
-  require(a.points >= 10 && a.points <= 100000, "--points must be in [10, 100000]");
   require(!a.betas.empty() && a.betas.size() <= 91, "--beta takes 1 to 91 angles");
   require(
       double(a.points) * double(a.betas.size()) <= kMaxRows,
@@ -236,7 +235,6 @@ void run_dynamic(const DynamicArgs& a) {
   check_flag("--A", a.A, "[]", 0, 10);
   check_flag("--B", a.B, "[]", 0, 10);
   check_flag("--C", a.C, "[]", 0, 10);
-  require(a.points >= 2 && a.points <= 10000, "--points must be in [2, 10000]");
   require(!a.betas.empty() && a.betas.size() <= 91, "--beta takes 1 to 91 angles");
   for (double b : a.betas) check_flag("--beta", b, "[]", 0, 90, "deg");
   a.out.prepare();
@@ -315,7 +313,7 @@ void add_model_commands(CLI::App& app) {
     c->add_option("--ks", a->ks, "joint shear stiffness [GPa/m]");
     c->add_option("--spacing", a->spacing, "joint spacing [m]");
     c->add_option("--max-strain", a->max_strain, "strain range (default 2.5 x the largest eps_1f)");
-    c->add_option("--points", a->points, "points per curve")->check(integer_in(2, 100000));
+    c->add_option("--points", a->points, "points per curve")->check(integer_in(10, 100000));
     a->out.add(c);
     c->callback([a] { run_damage(*a); });
   }
@@ -333,7 +331,7 @@ void add_model_commands(CLI::App& app) {
     c->add_option("--reference", a->reference, "reference strain rate [1/s]");
     c->add_option("--rate-min", a->rate_min, "lowest strain rate [1/s]");
     c->add_option("--rate-max", a->rate_max, "highest strain rate [1/s]");
-    c->add_option("--points", a->points, "points per curve")->check(integer_in(2, 100000));
+    c->add_option("--points", a->points, "points per curve")->check(integer_in(2, 10000));
     a->out.add(c);
     c->callback([a] { run_dynamic(*a); });
   }

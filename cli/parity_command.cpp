@@ -62,8 +62,6 @@ Summary summarise(const std::vector<double>& v, double reference) {
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
 
 int execute(const ParityArgs& a) {
-  if (a.seeds < 1 || a.seeds > 1000) throw InputError("--seeds must be in [1, 1000]");
-  if (a.jobs < 0 || a.jobs > 1024) throw InputError("--jobs must be in [0, 1024]");
   if (!(a.quick_width_over_d >= 2 && a.quick_width_over_d <= 500))
     throw InputError(
         fmt::format("--quick-wd = {} is outside the allowed range [2, 500]", a.quick_width_over_d));

@@ -50,9 +50,6 @@ void execute(const CostArgs& a) {
   if (!(a.width_over_d >= 2 && a.width_over_d <= 500))
     throw InputError(
         fmt::format("--wd = {} is outside the allowed range [2, 500]", a.width_over_d));
-  if (a.options.base_realisations < 1 || a.options.base_realisations > 100)
-    throw InputError("--realisations must be in [1, 100]");
-  if (a.jobs < 0 || a.jobs > 1024) throw InputError("--jobs must be in [0, 1024]");
   check_list("--velocity-factors", a.options.velocity_factors, 0.01, 100);
   check_list("--w-over-d", a.options.w_over_d, 2, 500);
   check_list("--seeds", a.options.realisations, 1, 100);

@@ -85,16 +85,12 @@ void write_rows(const std::string& path, const std::vector<StudyPoint>& points,
 }
 
 int execute(const SweepArgs& a) {
-  if (a.realisations < 0 || a.realisations > 100)
-    throw InputError("--realisations must be in [1, 100]");
-  if (a.jobs < 0 || a.jobs > 1024) throw InputError("--jobs must be in [0, 1024]");
   if (a.width_over_d && !(*a.width_over_d >= 2 && *a.width_over_d <= 500))
     throw InputError(
         fmt::format("--wd = {} is outside the allowed range [2, 500]", *a.width_over_d));
   for (double wd : a.w_over_d)
     if (!(wd >= 2 && wd <= 500))
       throw InputError(fmt::format("--w-over-d: {} is outside the allowed range [2, 500]", wd));
-  if (a.count < 2 || a.count > 10000) throw InputError("--count must be in [2, 10000]");
   Scene base = a.scene.empty() ? calibrate::sensitivity_base() : read_scene(a.scene);
   // Default sizes: the thesis' w/d 45 costs ~40 s per UCS test; w/d 20 keeps a sweep in minutes.
   base.specimen.width_over_d = a.width_over_d.value_or(a.kind == "resolution" ? 45.0 : 20.0);

@@ -30,6 +30,9 @@ struct Refusal {
   const char* input = nullptr;  // contents of {in}
   int exit_code = 3;
   const char* link_to = nullptr;  // {dir}/link is made a symbolic link to this
+  // Made immutable (chattr +i; the case is skipped where that fails) before the run, relative to
+  // {dir}: a folder when it ends in '/' (holding a copy of the store), else a file "{}".
+  const char* immutable = nullptr;
 };
 
 const char* const kScene = "[specimen]\nwidth_over_d = 8.0\n";
@@ -75,7 +78,7 @@ const Refusal kCases[] = {
   {"run_db_dangling_link", "run --wd 6 --db {dir}/link --out {new}", "symbolic link to nowhere, which does not exist", nullptr, 3, "nowhere"},
   {"run_db_empty", "run --wd 6 --db '' --out {new}", "--db: an empty value"},
   {"run_db_and_no_db", "run --wd 6 --db {db} --no-db --out {new}", "--db excludes --no-db"},
-  {"run_db_read_only_folder", "run --wd 6 --db {dir}/ro/store.db --out {new}", "its folder"},
+  {"run_db_read_only_folder", "run --wd 6 --db {dir}/ro/store.db --out {new}", "its folder", nullptr, 3, nullptr, "ro/"},
   {"run_scene_link_loop", "run --scene {dir}/link --out {new}", "loop of symbolic links", nullptr, 3, "link"},
   // run: the scene file
   {"scene_missing", "run --scene {dir}/missing.toml", "missing.toml"},
@@ -216,7 +219,7 @@ const Refusal kCases[] = {
   {"calibrate_rock_width_tiny", "calibrate --rock {in} --db {db} --out {new}", "structure.height_mm / structure.width_mm", ROCK_HEAD ROCK_TARGETS "[structure]\nwidth_mm = 1e-6\n"},
   {"calibrate_realisations_too_big", "calibrate --rock {in} --realisations 4294967298 --db {db} --out {new}", "4294967298 must be an integer in [1, 100]", kRock},
   {"calibrate_store_refused_leaves_no_out", "calibrate --rock {in} --db {dir}/no/such/store.db --out {new}", "does not exist", kRock},
-  {"calibrate_unwritable_report", "calibrate --rock {in} --wd 6 --db {db} --out {out}", "calibration.json exists and cannot be overwritten", kRock},
+  {"calibrate_unwritable_report", "calibrate --rock {in} --wd 6 --db {db} --out {out}", "calibration.json exists and cannot be overwritten", kRock, 3, nullptr, "out/calibration.json"},
   {"calibrate_unreachable_leaves_no_out", "calibrate --rock {in} --db {db} --out {new}", "outside what the model produces", ROCK_HEAD "ucs_MPa = 100.0\nts_MPa = 10.0\nE_GPa = 30.0\nnu = 0.45\n", 4},
   {"calibrate_realisations_zero", "calibrate --rock {in} --realisations 0 --out {out}", "--realisations", kRock},
   {"calibrate_budget_runs", "calibrate --rock {in} --budget-runs 1 --out {out}", "--budget-runs", kRock},
@@ -380,20 +383,19 @@ TEST_P(Refusals, ExitThreeNamingTheInputAndNothingChanges) {
                     dir / (std::string(damaged) + ".db"));
   if (c.link_to) fs::create_symlink(c.link_to, dir / "link");
   // Immutable files and folders (chattr +i): a write there fails even for root.
-  auto immutable = [&](const fs::path& p) {
-    return std::system(("chattr +i " + p.string() + " 2>/dev/null").c_str()) == 0;
-  };
   std::vector<fs::path> made_immutable;
-  if (std::string(c.name) == "calibrate_unwritable_report") {
-    std::ofstream(dir / "out" / "calibration.json") << "{}\n";
-    if (!immutable(dir / "out" / "calibration.json")) GTEST_SKIP() << "no chattr +i here";
-    made_immutable.push_back(dir / "out" / "calibration.json");
-  }
-  if (std::string(c.name) == "run_db_read_only_folder") {
-    fs::create_directories(dir / "ro");
-    fs::copy_file(seed_store_ / "store.db", dir / "ro" / "store.db");
-    if (!immutable(dir / "ro")) GTEST_SKIP() << "no chattr +i here";
-    made_immutable.push_back(dir / "ro");
+  if (c.immutable) {
+    const std::string rel = c.immutable;
+    const fs::path target = dir / (rel.back() == '/' ? rel.substr(0, rel.size() - 1) : rel);
+    if (rel.back() == '/') {
+      fs::create_directories(target);
+      fs::copy_file(seed_store_ / "store.db", target / "store.db");
+    } else {
+      std::ofstream(target) << "{}\n";
+    }
+    if (std::system(("chattr +i " + target.string() + " 2>/dev/null").c_str()) != 0)
+      GTEST_SKIP() << "no chattr +i here";
+    made_immutable.push_back(target);
   }
   std::string args = c.args;
   args = replace_all(args, "{db}", (dir / "store.db").string());

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -422,29 +423,46 @@ TEST(RunStore, DamageMetAfterOpenIsAStoreDamagedErrorNamingTheFile) {
   }
 }
 
-TEST(RunStore, NewStudiesOfOneNameAreDistinctEvenFromConcurrentProcesses) {
-  const std::string path = temp_db("unique_studies");
-  { RunStore init(path); }
+// Runs body(p) in `count` forked processes that all start it at one instant (50 ms after the last
+// fork); returns how many of them failed (threw, or did not exit 0).
+int failures_in_processes(int count, const std::function<void(int)>& body) {
+  const auto start = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
   std::vector<pid_t> children;
-  for (int p = 0; p < 6; ++p) {
+  for (int p = 0; p < count; ++p) {
     const pid_t pid = fork();
     if (pid == 0) {
+      while (std::chrono::steady_clock::now() < start) {
+      }
       int rc = 0;
       try {
-        RunStore store(path);
-        store.create_new_study("calibrate/r/2026-12-17T03:00:00Z", "{}");
-      } catch (...) {
+        body(p);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "process %d: %s\n", p, e.what());
         rc = 1;
       }
       _exit(rc);
     }
     children.push_back(pid);
   }
+  int failed = 0;
   for (pid_t c : children) {
     int status = 0;
     waitpid(c, &status, 0);
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    failed += !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
   }
+  return failed;
+}
+
+TEST(RunStore, NewStudiesOfOneNameAreDistinctEvenFromConcurrentProcesses) {
+  const std::string path = temp_db("unique_studies");
+  { RunStore init(path); }
+  EXPECT_EQ(failures_in_processes(6,
+                                  [&](int) {
+                                    RunStore store(path);
+                                    store.create_new_study("calibrate/r/2026-12-17T03:00:00Z",
+                                                           "{}");
+                                  }),
+            0);
   RunStore store(path);
   std::set<long> ids;
   for (int n = 1; n <= 6; ++n) {
@@ -463,32 +481,14 @@ TEST(RunStore, ProcessesThatCreateOneNewStoreTogetherAllSucceed) {
   // an immediate SQLITE_BUSY: the open must wait and retry like every other write.
   for (int trial = 0; trial < 20; ++trial) {
     const std::string path = temp_db("fresh_race_" + std::to_string(trial));
-    std::vector<pid_t> children;
-    // Every process opens at one instant: 50 ms after the last fork.
-    const auto start = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
-    for (int p = 0; p < 6; ++p) {
-      const pid_t pid = fork();
-      if (pid == 0) {
-        int rc = 0;
-        while (std::chrono::steady_clock::now() < start) {
-        }
-        try {
-          RunStore store(path);
-          store.insert(sample(label("race", trial, p)));
-          store.create_study("sweep/x", "{}");
-        } catch (const std::exception& e) {
-          std::fprintf(stderr, "process %d: %s\n", p, e.what());
-          rc = 1;
-        }
-        _exit(rc);
-      }
-      children.push_back(pid);
-    }
-    for (pid_t c : children) {
-      int status = 0;
-      waitpid(c, &status, 0);
-      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "trial " << trial;
-    }
+    EXPECT_EQ(failures_in_processes(6,
+                                    [&](int p) {
+                                      RunStore store(path);
+                                      store.insert(sample(label("race", trial, p)));
+                                      store.create_study("sweep/x", "{}");
+                                    }),
+              0)
+        << "trial " << trial;
     EXPECT_EQ(RunStore(path).run_count(), 6) << "trial " << trial;
   }
 }
