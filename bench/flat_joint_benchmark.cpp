@@ -8,6 +8,8 @@
 #include "flat_joint.hpp"
 #include "neighbor_list.hpp"
 #include "rng.hpp"
+#include "rockcal/solver/lab_test.hpp"
+#include "rockcal/solver/specimen.hpp"
 
 namespace rockcal::solver {
 namespace {
@@ -51,6 +53,30 @@ void BM_NeighborSearch(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * n);
 }
 BENCHMARK(BM_NeighborSearch)->Arg(4000)->Arg(16000);
+
+// The first ~7 000 steps of the default UCS test at w/d 45 (bonds intact, loading elastic: the
+// stage where most of a test's steps go), on one thread. Built against another commit's solver
+// sources it is the A/B kernel comparison of docs/performance.md; whole tests are `rockcal bench`.
+void BM_UcsElasticSteps(benchmark::State& state) {
+  static const Specimen specimen = [] {
+    SpecimenOptions o;
+    o.width_over_d = 45.0;
+    return generate_specimen(o, FlatJointOptions{}, RunControl{});
+  }();
+  LoadingOptions load;
+  load.max_strain = 2.0e-4;
+  RunControl control;
+  control.threads = int(state.range(0));
+  double particle_steps = 0.0;
+  for (auto _ : state) {
+    const LabResult r = run_lab_test(specimen, FlatJointOptions{}, load, control);
+    particle_steps += double(r.steps) * double(r.particle_count);
+    benchmark::DoNotOptimize(r.peak_stress);
+  }
+  state.counters["particle_steps_per_s"] =
+      benchmark::Counter(particle_steps, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_UcsElasticSteps)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace rockcal::solver

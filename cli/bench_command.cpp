@@ -5,11 +5,16 @@
 #include <spdlog/fmt/fmt.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <regex>
+#include <sstream>
 
 #include "commands.hpp"
 #include "flags.hpp"
@@ -29,6 +34,8 @@ struct BenchArgs {
   std::string scene_path;
   bool skip_baseline = false;
   int repeat = 3;
+  std::string compare;  // another rockcal binary: interleaved pairs against it
+  int rounds = 3;
 };
 
 struct Timing {
@@ -111,6 +118,126 @@ int execute(const BenchArgs& a) {
   return 0;
 }
 
+// --compare: one whole bench run (one test, one thread count) of a binary, as a child process,
+// so both sides pay the same start-up and neither inherits the other's heap or cache.
+struct ChildRun {
+  double rate = 0.0;
+  long steps = 0;
+  std::string ucs;  // as printed (MPa, 2 decimals): with steps, a check that both ran the same
+};
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+ChildRun run_child(const std::string& binary, const BenchArgs& a, int threads,
+                   const std::string& csv_dir) {
+  std::string cmd = shell_quote(binary) + " bench --skip-baseline --repeat 1 --threads " +
+                    std::to_string(threads) + " --wd " + fmt::format("{}", a.width_over_d) +
+                    " --csv-dir " + shell_quote(csv_dir);
+  if (!a.scene_path.empty()) cmd += " --scene " + shell_quote(a.scene_path);
+  cmd += " 2>/dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) throw OutputError("bench --compare: cannot start " + binary);
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe)) out += buf;
+  const int rc = pclose(pipe);
+  static const std::regex line(
+      R"(bench: threads (\d+)\s+([0-9.e+-]+) particle-steps/s.*steps to failure (\d+).*UCS ([0-9.e+-]+) MPa)");
+  std::smatch m;
+  if (rc != 0 || !std::regex_search(out, m, line) || std::stoi(m[1]) != threads)
+    throw OutputError(fmt::format(
+        "bench --compare: `{}` exited {} without a bench line for {} thread(s); is it a rockcal "
+        "binary with `bench --skip-baseline --repeat --csv-dir`?",
+        cmd, rc, threads));
+  return {std::stod(m[2]), std::stol(m[3]), m[4]};
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string rates_text(const std::vector<double>& v) {
+  std::string s;
+  for (double r : v) s += fmt::format(" {:.3g}", r);
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  return s + fmt::format("   median {:.3g}, spread {:.0f} %", median(v), 100 * (*hi / *lo - 1));
+}
+
+int execute_compare(const BenchArgs& a) {
+  if (!std::filesystem::exists(a.compare))
+    throw InputError("--compare " + a.compare + ": no such file (give another rockcal binary)");
+  check_output_dir("--csv-dir", a.csv_dir);
+  const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+  const std::string scratch = (std::filesystem::temp_directory_path() /
+                               ("rockcal-bench-compare-" + std::to_string(getpid())))
+                                  .string();
+  std::vector<int> counts{1};
+  if (a.threads != 1) counts.push_back(a.threads);
+  // rates[side][count][round]
+  std::vector<std::vector<std::vector<double>>> rates(
+      2, std::vector<std::vector<double>>(counts.size()));
+  std::vector<std::string> mismatches;
+  const std::string names[2] = {"this", "other"};
+  const std::string binaries[2] = {self, a.compare};
+  for (int r = 0; r < a.rounds; ++r) {
+    // Alternate which side goes first, so a drift of the machine's speed favours neither.
+    for (int o = 0; o < 2; ++o) {
+      const int side = (r + o) % 2;
+      for (std::size_t c = 0; c < counts.size(); ++c) {
+        const ChildRun run = run_child(binaries[side], a, counts[c], scratch);
+        rates[side][c].push_back(run.rate);
+        std::cerr << fmt::format(
+            "bench --compare: round {}/{} {} threads {}: {:.3g} "
+            "particle-steps/s (steps {}, UCS {} MPa)\n",
+            r + 1, a.rounds, names[side], counts[c], run.rate, run.steps, run.ucs);
+        static std::map<int, std::pair<long, std::string>> first;
+        const auto [it, fresh] = first.emplace(counts[c], std::make_pair(run.steps, run.ucs));
+        if (!fresh && (it->second.first != run.steps || it->second.second != run.ucs))
+          mismatches.push_back(fmt::format("{} threads {}: steps {} UCS {} against steps {} UCS {}",
+                                           names[side], counts[c], run.steps, run.ucs,
+                                           it->second.first, it->second.second));
+      }
+    }
+  }
+  std::error_code ignored;
+  std::filesystem::remove_all(scratch, ignored);
+  std::cout << fmt::format("bench --compare: w/d {}, {} rounds of interleaved pairs\n",
+                           a.width_over_d, a.rounds);
+  std::cout << fmt::format("  this:  {}\n  other: {}\n", self, a.compare);
+  for (std::size_t c = 0; c < counts.size(); ++c) {
+    for (int side = 0; side < 2; ++side)
+      std::cout << fmt::format("  {:5} threads {}:{}\n", names[side], counts[c],
+                               rates_text(rates[side][c]));
+    std::vector<double> ratio;
+    for (int r = 0; r < a.rounds; ++r) ratio.push_back(rates[0][c][r] / rates[1][c][r]);
+    const auto [lo, hi] = std::minmax_element(ratio.begin(), ratio.end());
+    std::cout << fmt::format(
+        "  ratio this/other, threads {}: {:.2f}x (medians), per round {:.2f}-{:.2f}x\n", counts[c],
+        median(rates[0][c]) / median(rates[1][c]), *lo, *hi);
+  }
+  if (counts.size() > 1)
+    for (int side = 0; side < 2; ++side) {
+      std::vector<double> speedup;
+      for (int r = 0; r < a.rounds; ++r) speedup.push_back(rates[side][1][r] / rates[side][0][r]);
+      const auto [lo, hi] = std::minmax_element(speedup.begin(), speedup.end());
+      std::cout << fmt::format(
+          "  {:5} {} threads over 1: {:.2f}x (medians), per round "
+          "{:.2f}-{:.2f}x\n",
+          names[side], a.threads, median(rates[side][1]) / median(rates[side][0]), *lo, *hi);
+    }
+  if (mismatches.empty())
+    std::cout << "  results: every run gave the same steps to failure and UCS\n";
+  else
+    for (const std::string& m : mismatches) std::cout << "  results differ: " << m << "\n";
+  return 0;
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
@@ -126,7 +253,12 @@ void add_bench_command(CLI::App& app) {
   cmd->add_flag("--skip-baseline", args->skip_baseline, "do not run the 1-thread baseline");
   cmd->add_option("--repeat", args->repeat, "interleaved repeats; the best of each is reported")
       ->check(integer_in(1, 100));
-  cmd->callback([args]() { execute(*args); });
+  cmd->add_option("--compare", args->compare,
+                  "another rockcal binary (e.g. an earlier commit's): both run the test as "
+                  "interleaved pairs, --rounds times, and each side's spread and the ratio are "
+                  "printed; with --threads N also each side's N-thread speed-up");
+  cmd->add_option("--rounds", args->rounds, "rounds of --compare")->check(integer_in(1, 100));
+  cmd->callback([args]() { args->compare.empty() ? execute(*args) : execute_compare(*args); });
 }
 
 }  // namespace rockcal::cli

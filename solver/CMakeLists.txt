@@ -4,6 +4,7 @@ add_library(rockcal_solver
   src/options.cpp
   src/neighbor_list.cpp
   src/world.cpp
+  src/intact_joints.cpp
   src/genesis.cpp
   src/elastic_constants.cpp
   src/lab_test.cpp

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "intact_joints.hpp"
 #include "rockcal/solver/lab_test.hpp"
 #include "rockcal/solver/specimen.hpp"
 
@@ -69,6 +70,39 @@ TEST(Determinism, OneThreadWorldsInsideACallersParallelRegionAreUnchanged) {
   for (int k = 0; k < 2; ++k) pooled[k] = hash(run_lab_test(sp, fj, load, one));
   EXPECT_EQ(pooled[0], alone);
   EXPECT_EQ(pooled[1], alone);
+}
+
+TEST(Determinism, FourWideKernelGivesTheScalarLawsBits) {
+  // The intact-joint kernel (intact_joints.hpp) takes most joint-steps of a test; the scalar law
+  // takes the rest. Both tests to failure, with the kernel and without it, 1 and 2 threads, cracks
+  // recorded: every bit the same (the hash covers positions, rotations, the curve, the cracks).
+  if (!intact_joint_kernel_available()) GTEST_SKIP() << "no AVX2 on this processor";
+  SpecimenOptions so;
+  so.width_over_d = 12;
+  so.seed = 7;
+  const FlatJointOptions fj;
+  RunControl control;
+  control.record_cracks = true;
+  const Specimen sp = generate_specimen(so, fj, control);
+  for (const LabTestKind kind : {LabTestKind::kUniaxialCompression, LabTestKind::kDirectTension}) {
+    LoadingOptions load;
+    load.kind = kind;
+    std::uint64_t expected = 0;
+    for (const int threads : {1, 2}) {
+      control.threads = threads;
+      set_intact_joint_kernel_enabled(false);
+      const LabResult scalar = run_lab_test(sp, fj, load, control);
+      set_intact_joint_kernel_enabled(true);
+      const LabResult wide = run_lab_test(sp, fj, load, control);
+      ASSERT_TRUE(usable(scalar.status)) << scalar.message;
+      ASSERT_GT(scalar.tensile_cracks + scalar.shear_cracks, 10) << "the test must reach damage";
+      EXPECT_EQ(hash(wide), hash(scalar)) << int(kind) << " threads " << threads;
+      EXPECT_EQ(wide.steps, scalar.steps);
+      EXPECT_EQ(wide.cracks.size(), scalar.cracks.size());
+      if (threads == 1) expected = hash(scalar);
+      EXPECT_EQ(hash(wide), expected);
+    }
+  }
 }
 
 }  // namespace

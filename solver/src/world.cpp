@@ -8,6 +8,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "intact_joints.hpp"
 #include "neighbor_list.hpp"
 
 namespace rockcal::solver {
@@ -76,107 +77,159 @@ inline double moment_of(double ax, double ay, double fx, double fy) { return ax 
 
 }  // namespace
 
-void World::flat_joint_kinematics() {
-  // Pass 1 of the flat-joint loop: contact frame, lever arms and relative increments. Split
-  // from the law (pass 2) so each loop body is short enough for the processor to overlap the
-  // sqrt/divide chains of several joints; the arithmetic, and so every bit, is unchanged.
-  const std::size_t n = joints.size();
-  const double dt = timestep;
+World::JointKinematics World::kinematics_of(std::size_t k) const {
   const Particles& p = particles;
+  const double dt = timestep;
+  const std::int32_t i = joints.first[k], j = joints.second[k];
+  const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+  const double dist = std::sqrt(dx * dx + dy * dy);
+  const double inv_dist = 1.0 / dist;
+  const double nx = dx * inv_dist, ny = dy * inv_dist;  // n from piece 1 to piece 2
+  const double tx = -ny, ty = nx;                       // t = z x n
+  const double gc = dist - p.radius[i] - p.radius[j];
+  const double arm = p.radius[i] + 0.5 * gc;
+  const double cx = p.x[i] + arm * nx, cy = p.y[i] + arm * ny;
+  const double a1x = cx - p.x[i], a1y = cy - p.y[i], a2x = cx - p.x[j], a2y = cy - p.y[j];
+  // Contact-point velocities v + omega z x (x_c - x_b) (note 1.2).
+  const double v1x = p.vx[i] - p.spin[i] * a1y;
+  const double v1y = p.vy[i] + p.spin[i] * a1x;
+  const double v2x = p.vx[j] - p.spin[j] * a2y;
+  const double v2y = p.vy[j] + p.spin[j] * a2x;
+  const double dux = (v2x - v1x) * dt, duy = (v2y - v1y) * dt;
+  return JointKinematics{nx,
+                         ny,
+                         a1x,
+                         a1y,
+                         a2x,
+                         a2y,
+                         dux * nx + duy * ny,
+                         dux * tx + duy * ty,
+                         (p.spin[j] - p.spin[i]) * dt};
+}
+
+template <bool kLog>
+void World::advance_joint(std::size_t k, const JointKinematics& q, long& nt, long& ns,
+                          std::vector<CrackEvent>& log) {
+  const int ne = joints.element_count;
+  if (joints.removed[k]) {
+    slots_[k] = Slot{0.0, 0.0, 0.0, 0.0};
+    return;
+  }
+  const double nx = q.nx, ny = q.ny, tx = -ny, ty = nx;
+  // Built from loop-invariant locals: the uint8 state stores may alias any member.
+  const InterfaceProperties props{joints.half_length[k], joints.kn[k],
+                                  joints.ks[k],          joints.tensile[k],
+                                  joints.cohesion[k],    joints.tan_friction_angle,
+                                  joints.friction,       ne};
+  bool intact = joints.intact[k];
+  InterfaceResultant r;
+  if constexpr (kLog) {
+    const double cx = particles.x[joints.first[k]] + q.a1x;
+    const double cy = particles.y[joints.first[k]] + q.a1y;
+    r = advance_interface(
+        props, joints.gap[k], joints.rotation[k], &joints.tau[k * ne], &joints.state[k * ne],
+        intact, q.dUn, q.dUs, q.dtheta, [&](int e, std::uint8_t mode) {
+          const double le = 2.0 * props.half_length / ne;
+          const double xi = -props.half_length + (e + 0.5) * le;
+          double angle = std::atan2(ty, tx);
+          if (angle < 0) angle += std::numbers::pi;
+          if (angle >= std::numbers::pi) angle -= std::numbers::pi;
+          log.push_back({cx + xi * tx, cy + xi * ty, angle, le, step_count,
+                         static_cast<std::int32_t>(k), static_cast<std::int16_t>(e),
+                         static_cast<CrackMode>(mode)});
+        });
+  } else {
+    (void)log;
+    r = advance_interface(props, joints.gap[k], joints.rotation[k], &joints.tau[k * ne],
+                          &joints.state[k * ne], intact, q.dUn, q.dUs, q.dtheta);
+  }
+  joints.intact[k] = intact;
+  nt += r.tensile_breaks;
+  ns += r.shear_breaks;
+  // Force on piece 2: -F_n n + F_s t (F_n tension positive); moments r x F about each centre.
+  const double fx = -r.normal_force * nx + r.shear_force * tx;
+  const double fy = -r.normal_force * ny + r.shear_force * ty;
+  slots_[k] = Slot{fx, fy, -r.moment + moment_of(q.a1x, q.a1y, -fx, -fy),
+                   r.moment + moment_of(q.a2x, q.a2y, fx, fy)};
+  // A fully broken interface whose faces separated by more than its length is deleted; the
+  // pair then falls back to the linear model at the next rebuild (Potyondy 2012).
+  if (r.tensile_breaks + r.shear_breaks > 0 || joints.gap[k] > 2.0 * props.half_length) {
+    bool any_bonded = false;
+    for (int e = 0; e < ne; ++e) any_bonded |= joints.state[k * ne + e] == kBonded;
+    if (!any_bonded &&
+        joints.gap[k] - std::fabs(joints.rotation[k]) * props.half_length > 2.0 * props.half_length)
+      joints.removed[k] = 1;
+  }
+}
+
+void World::flat_joint_kinematics() {
+  // Pass 1 of the scalar flat-joint loop: contact frame, lever arms and relative increments.
+  // Split from the law (pass 2) so each loop body is short enough for the processor to overlap
+  // the sqrt/divide chains of several joints; the arithmetic, and so every bit, is unchanged.
+  const std::size_t n = joints.size();
   JointKinematics* out = kinematics_.data();
 #pragma omp for schedule(static) nowait
   for (std::size_t k = 0; k < n; ++k) {
     if (joints.removed[k]) continue;
-    const std::int32_t i = joints.first[k], j = joints.second[k];
-    const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
-    const double dist = std::sqrt(dx * dx + dy * dy);
-    const double inv_dist = 1.0 / dist;
-    const double nx = dx * inv_dist, ny = dy * inv_dist;  // n from piece 1 to piece 2
-    const double tx = -ny, ty = nx;                       // t = z x n
-    const double gc = dist - p.radius[i] - p.radius[j];
-    const double arm = p.radius[i] + 0.5 * gc;
-    const double cx = p.x[i] + arm * nx, cy = p.y[i] + arm * ny;
-    const double a1x = cx - p.x[i], a1y = cy - p.y[i], a2x = cx - p.x[j], a2y = cy - p.y[j];
-    // Contact-point velocities v + omega z x (x_c - x_b) (note 1.2).
-    const double v1x = p.vx[i] - p.spin[i] * a1y;
-    const double v1y = p.vy[i] + p.spin[i] * a1x;
-    const double v2x = p.vx[j] - p.spin[j] * a2y;
-    const double v2y = p.vy[j] + p.spin[j] * a2x;
-    const double dux = (v2x - v1x) * dt, duy = (v2y - v1y) * dt;
-    out[k] = JointKinematics{nx,
-                             ny,
-                             a1x,
-                             a1y,
-                             a2x,
-                             a2y,
-                             dux * nx + duy * ny,
-                             dux * tx + duy * ty,
-                             (p.spin[j] - p.spin[i]) * dt};
+    out[k] = kinematics_of(k);
   }
 }
 
 template <bool kLog>
 void World::flat_joint_forces() {
   const std::size_t n = joints.size();
-  const int ne = joints.element_count;
-  const double tan_phi = joints.tan_friction_angle, friction = joints.friction;
   ThreadScratch& scratch = scratch_[omp_get_thread_num()];
   const JointKinematics* kin = kinematics_.data();
   long nt = 0, ns = 0;
-  std::vector<CrackEvent>* local = &scratch.cracks;
-  (void)local;
   // Orphaned worksharing: runs inside the step's parallel region. The static schedule gives each
   // thread the same joints as in flat_joint_kinematics, so it reads only what it wrote there.
 #pragma omp for schedule(static) nowait
-  for (std::size_t k = 0; k < n; ++k) {
+  for (std::size_t k = 0; k < n; ++k) advance_joint<kLog>(k, kin[k], nt, ns, scratch.cracks);
+  scratch.tensile_breaks = nt;
+  scratch.shear_breaks = ns;
+}
+
+template <bool kLog>
+void World::flat_joints_by_block() {
+  // The four-wide kernel takes the blocks of four joints that are intact and stay elastic; the
+  // scalar law takes the rest of this thread's joints, in order. Each thread owns whole blocks,
+  // so it writes only its own joints' state and slots.
+  ThreadScratch& scratch = scratch_[omp_get_thread_num()];
+  const std::size_t n = joints.size(), blocks = (n + 3) / 4;
+  const std::size_t team = std::size_t(omp_get_num_threads()), me = omp_get_thread_num();
+  const std::size_t begin = std::min(n, 4 * (blocks * me / team));
+  const std::size_t end = std::min(n, 4 * (blocks * (me + 1) / team));
+  const Particles& p = particles;
+  const IntactJointsView view{p.x.data(),
+                              p.y.data(),
+                              p.vx.data(),
+                              p.vy.data(),
+                              p.spin.data(),
+                              p.radius.data(),
+                              joints.first.data(),
+                              joints.second.data(),
+                              joints.half_length.data(),
+                              joints.kn.data(),
+                              joints.ks.data(),
+                              joints.tensile.data(),
+                              joints.cohesion.data(),
+                              joints.gap.data(),
+                              joints.rotation.data(),
+                              joints.tau.data(),
+                              joints.intact.data(),
+                              reinterpret_cast<double*>(slots_.data()),
+                              timestep,
+                              joints.tan_friction_angle,
+                              joints.element_count};
+  scratch.rest.clear();
+  advance_intact_joints(view, begin, end, scratch.rest);
+  long nt = 0, ns = 0;
+  for (const std::int32_t k : scratch.rest) {
     if (joints.removed[k]) {
       slots_[k] = Slot{0.0, 0.0, 0.0, 0.0};
       continue;
     }
-    const JointKinematics& q = kin[k];
-    const double nx = q.nx, ny = q.ny, tx = -ny, ty = nx;
-    // Built from loop-invariant locals: the uint8 state stores may alias any member.
-    const InterfaceProperties props{
-        joints.half_length[k], joints.kn[k], joints.ks[k], joints.tensile[k],
-        joints.cohesion[k],    tan_phi,      friction,     ne};
-    bool intact = joints.intact[k];
-    InterfaceResultant r;
-    if constexpr (kLog) {
-      const double cx = particles.x[joints.first[k]] + q.a1x;
-      const double cy = particles.y[joints.first[k]] + q.a1y;
-      r = advance_interface(
-          props, joints.gap[k], joints.rotation[k], &joints.tau[k * ne], &joints.state[k * ne],
-          intact, q.dUn, q.dUs, q.dtheta, [&](int e, std::uint8_t mode) {
-            const double le = 2.0 * props.half_length / ne;
-            const double xi = -props.half_length + (e + 0.5) * le;
-            double angle = std::atan2(ty, tx);
-            if (angle < 0) angle += std::numbers::pi;
-            if (angle >= std::numbers::pi) angle -= std::numbers::pi;
-            local->push_back({cx + xi * tx, cy + xi * ty, angle, le, step_count,
-                              static_cast<std::int32_t>(k), static_cast<std::int16_t>(e),
-                              static_cast<CrackMode>(mode)});
-          });
-    } else {
-      r = advance_interface(props, joints.gap[k], joints.rotation[k], &joints.tau[k * ne],
-                            &joints.state[k * ne], intact, q.dUn, q.dUs, q.dtheta);
-    }
-    joints.intact[k] = intact;
-    nt += r.tensile_breaks;
-    ns += r.shear_breaks;
-    // Force on piece 2: -F_n n + F_s t (F_n tension positive); moments r x F about each centre.
-    const double fx = -r.normal_force * nx + r.shear_force * tx;
-    const double fy = -r.normal_force * ny + r.shear_force * ty;
-    slots_[k] = Slot{fx, fy, -r.moment + moment_of(q.a1x, q.a1y, -fx, -fy),
-                     r.moment + moment_of(q.a2x, q.a2y, fx, fy)};
-    // A fully broken interface whose faces separated by more than its length is deleted; the
-    // pair then falls back to the linear model at the next rebuild (Potyondy 2012).
-    if (r.tensile_breaks + r.shear_breaks > 0 || joints.gap[k] > 2.0 * props.half_length) {
-      bool any_bonded = false;
-      for (int e = 0; e < ne; ++e) any_bonded |= joints.state[k * ne + e] == kBonded;
-      if (!any_bonded && joints.gap[k] - std::fabs(joints.rotation[k]) * props.half_length >
-                             2.0 * props.half_length)
-        joints.removed[k] = 1;
-    }
+    advance_joint<kLog>(std::size_t(k), kinematics_of(std::size_t(k)), nt, ns, scratch.cracks);
   }
   scratch.tensile_breaks = nt;
   scratch.shear_breaks = ns;
@@ -331,11 +384,19 @@ template <bool kIntegrate>
 void World::step_body() {
   // Called by every thread of the step's parallel region (or once, serially). Two
   // synchronisations: the end of the contact loops and the end of the region.
-  flat_joint_kinematics();
-  if (control.record_cracks) {
-    flat_joint_forces<true>();
+  if (vector_kernel_) {
+    if (control.record_cracks) {
+      flat_joints_by_block<true>();
+    } else {
+      flat_joints_by_block<false>();
+    }
   } else {
-    flat_joint_forces<false>();
+    flat_joint_kinematics();
+    if (control.record_cracks) {
+      flat_joint_forces<true>();
+    } else {
+      flat_joint_forces<false>();
+    }
   }
   linear_forces();  // its implicit barrier also closes the nowait flat-joint loop
   gather_and_integrate<kIntegrate>();
@@ -345,6 +406,7 @@ template <bool kIntegrate>
 void World::run_step_body() {
   const int threads = control.threads;
   if (int(scratch_.size()) != threads) scratch_.resize(threads);
+  vector_kernel_ = intact_joint_kernel_enabled();
   wall_forces();  // serial and cheap; depends on positions only
   // Always open the step's own region, even for one thread (the if clause then makes it a team of
   // one at almost no cost): the orphaned worksharing loops bind to the innermost region, so

@@ -136,9 +136,16 @@ class World {
   double bond_moment(std::size_t k) const;
 
  private:
+  struct JointKinematics;
+  JointKinematics kinematics_of(std::size_t k) const;
+  template <bool kLog>
+  void advance_joint(std::size_t k, const JointKinematics& q, long& nt, long& ns,
+                     std::vector<CrackEvent>& log);
   void flat_joint_kinematics();
   template <bool kLog>
   void flat_joint_forces();
+  template <bool kLog>
+  void flat_joints_by_block();
   void linear_forces();
   void wall_forces();
   void finish_contacts();
@@ -156,6 +163,7 @@ class World {
     long tensile_breaks = 0, shear_breaks = 0;
     double max_disp_sq = 0.0;
     std::vector<CrackEvent> cracks;
+    std::vector<std::int32_t> rest;  // joints the four-wide kernel left to the scalar law
   };
   std::vector<ThreadScratch> scratch_{1};
   bool needs_rebuild() const;
@@ -177,6 +185,7 @@ class World {
   double max_disp_sq_ = 0.0;
   double max_radius_ = 0.0;
   bool built_ = false;
+  bool vector_kernel_ = false;  // intact_joints.hpp: taken at each step's start
 };
 
 }  // namespace rockcal::solver
