@@ -2,6 +2,7 @@
 
 #include <immintrin.h>
 
+#include <algorithm>
 #include <atomic>
 
 namespace rockcal::solver {
@@ -43,121 +44,154 @@ bool intact_joint_kernel_available() {
 void set_intact_joint_kernel_enabled(bool on) { enabled = on; }
 bool intact_joint_kernel_enabled() { return enabled && intact_joint_kernel_available(); }
 
+namespace {
+
+// Pass 1 of a chunk: the contact frame, lever arms and increments of four joints, stored in
+// `out` (one vector each). Blocks are independent, so the processor overlaps the square root and
+// division chains of several of them (one block's chain is longer than its share of the
+// reorder window: a single pass was latency-bound).
+struct BlockKinematics {
+  __m256d nx, ny, a1x, a1y, a2x, a2y, dUn, dUs, dtheta;
+};
+
+ROCKCAL_AVX2 inline void block_kinematics(const IntactJointsView& v, std::size_t k,
+                                          BlockKinematics& out) {
+  const __m256d sign = _mm256_set1_pd(-0.0), half = _mm256_set1_pd(0.5);
+  const __m256d one = _mm256_set1_pd(1.0), dt = _mm256_set1_pd(v.timestep);
+  const Lanes i{v.first + k}, j{v.second + k};
+  const __m256d xi = gather(v.x, i), yi = gather(v.y, i), xj = gather(v.x, j), yj = gather(v.y, j);
+  const __m256d ri = gather(v.radius, i), rj = gather(v.radius, j);
+  const __m256d dx = _mm256_sub_pd(xj, xi), dy = _mm256_sub_pd(yj, yi);
+  const __m256d dist = _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)));
+  const __m256d inv_dist = _mm256_div_pd(one, dist);
+  const __m256d nx = _mm256_mul_pd(dx, inv_dist), ny = _mm256_mul_pd(dy, inv_dist);
+  const __m256d gc = _mm256_sub_pd(_mm256_sub_pd(dist, ri), rj);
+  const __m256d arm = _mm256_add_pd(ri, _mm256_mul_pd(half, gc));
+  const __m256d cx = _mm256_add_pd(xi, _mm256_mul_pd(arm, nx));
+  const __m256d cy = _mm256_add_pd(yi, _mm256_mul_pd(arm, ny));
+  const __m256d a1x = _mm256_sub_pd(cx, xi), a1y = _mm256_sub_pd(cy, yi);
+  const __m256d a2x = _mm256_sub_pd(cx, xj), a2y = _mm256_sub_pd(cy, yj);
+  const __m256d wi = gather(v.spin, i), wj = gather(v.spin, j);
+  const __m256d v1x = _mm256_sub_pd(gather(v.vx, i), _mm256_mul_pd(wi, a1y));
+  const __m256d v1y = _mm256_add_pd(gather(v.vy, i), _mm256_mul_pd(wi, a1x));
+  const __m256d v2x = _mm256_sub_pd(gather(v.vx, j), _mm256_mul_pd(wj, a2y));
+  const __m256d v2y = _mm256_add_pd(gather(v.vy, j), _mm256_mul_pd(wj, a2x));
+  const __m256d dux = _mm256_mul_pd(_mm256_sub_pd(v2x, v1x), dt);
+  const __m256d duy = _mm256_mul_pd(_mm256_sub_pd(v2y, v1y), dt);
+  const __m256d tx = _mm256_xor_pd(ny, sign), ty = nx;
+  out.nx = nx;
+  out.ny = ny;
+  out.a1x = a1x;
+  out.a1y = a1y;
+  out.a2x = a2x;
+  out.a2y = a2y;
+  out.dUn = _mm256_add_pd(_mm256_mul_pd(dux, nx), _mm256_mul_pd(duy, ny));
+  out.dUs = _mm256_add_pd(_mm256_mul_pd(dux, tx), _mm256_mul_pd(duy, ty));
+  out.dtheta = _mm256_mul_pd(_mm256_sub_pd(wj, wi), dt);
+}
+
+// Pass 2: the intact fast path of advance_interface and the slot of World::flat_joint_forces
+// for the lanes that are intact and stay elastic; the other lanes go to `rest`.
+ROCKCAL_AVX2 inline void block_law(const IntactJointsView& v, std::size_t k,
+                                   const BlockKinematics& q, std::vector<std::int32_t>& rest) {
+  const int ne = v.element_count;
+  std::uint32_t flags;
+  __builtin_memcpy(&flags, v.intact + k, 4);
+  if (flags == 0) {
+    for (std::size_t l = k; l < k + 4; ++l) rest.push_back(std::int32_t(l));
+    return;
+  }
+  int intact_lanes = 0;
+  for (int l = 0; l < 4; ++l) intact_lanes |= (v.intact[k + l] != 0) << l;
+  const __m256d zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
+  const __m256d half = _mm256_set1_pd(0.5), two = _mm256_set1_pd(2.0);
+  const __m256d third = _mm256_set1_pd(1.0 / 3.0), inv_n = _mm256_set1_pd(1.0 / ne);
+  const __m256d tan_phi = _mm256_set1_pd(v.tan_friction_angle);
+  const __m256d hl = _mm256_loadu_pd(v.half_length + k), kn = _mm256_loadu_pd(v.kn + k);
+  const __m256d g = _mm256_add_pd(_mm256_loadu_pd(v.gap + k), q.dUn);
+  const __m256d th = _mm256_add_pd(_mm256_loadu_pd(v.rotation + k), q.dtheta);
+  const double* tau = v.tau + k * std::size_t(ne);
+  const __m256d t = _mm256_sub_pd(_mm256_set_pd(tau[3 * ne], tau[2 * ne], tau[ne], tau[0]),
+                                  _mm256_mul_pd(_mm256_loadu_pd(v.ks + k), q.dUs));
+  const __m256d length = _mm256_mul_pd(_mm256_mul_pd(two, hl), inv_n);
+  const __m256d outer = _mm256_sub_pd(hl, _mm256_mul_pd(half, length));
+  const __m256d sigma_max =
+      _mm256_mul_pd(kn, _mm256_add_pd(g, _mm256_mul_pd(magnitude(th, zero, sign), outer)));
+  __m256d strength =
+      _mm256_sub_pd(_mm256_loadu_pd(v.cohesion + k), _mm256_mul_pd(sigma_max, tan_phi));
+  strength = _mm256_blendv_pd(strength, zero, _mm256_cmp_pd(strength, zero, _CMP_LT_OQ));
+  const __m256d elastic =
+      _mm256_and_pd(_mm256_cmp_pd(sigma_max, _mm256_loadu_pd(v.tensile + k), _CMP_LT_OQ),
+                    _mm256_cmp_pd(magnitude(t, zero, sign), strength, _CMP_LT_OQ));
+  // Lanes the kernel takes: intact and staying elastic. A lane that is not intact was computed
+  // on state it does not stand for and is simply not used.
+  const int taken = intact_lanes & _mm256_movemask_pd(elastic);
+  if (taken == 0) {
+    for (std::size_t l = k; l < k + 4; ++l) rest.push_back(std::int32_t(l));
+    return;
+  }
+  const __m256d area = _mm256_mul_pd(two, hl);
+  const __m256d fn = _mm256_mul_pd(_mm256_mul_pd(kn, area), g);
+  const __m256d fs = _mm256_mul_pd(t, area);
+  const __m256d moment = _mm256_mul_pd(
+      _mm256_mul_pd(
+          _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(_mm256_xor_pd(kn, sign), th), area), hl), hl),
+      third);
+  // Force on piece 2 and the moments about each centre (World::flat_joint_forces).
+  const __m256d tx = _mm256_xor_pd(q.ny, sign), ty = q.nx;
+  const __m256d minus_fn = _mm256_xor_pd(fn, sign);
+  const __m256d fx = _mm256_add_pd(_mm256_mul_pd(minus_fn, q.nx), _mm256_mul_pd(fs, tx));
+  const __m256d fy = _mm256_add_pd(_mm256_mul_pd(minus_fn, q.ny), _mm256_mul_pd(fs, ty));
+  const __m256d m1 = _mm256_add_pd(_mm256_xor_pd(moment, sign),
+                                   _mm256_sub_pd(_mm256_mul_pd(q.a1x, _mm256_xor_pd(fy, sign)),
+                                                 _mm256_mul_pd(q.a1y, _mm256_xor_pd(fx, sign))));
+  const __m256d m2 =
+      _mm256_add_pd(moment, _mm256_sub_pd(_mm256_mul_pd(q.a2x, fy), _mm256_mul_pd(q.a2y, fx)));
+  // Transpose (fx, fy, m1, m2) x 4 joints into one 32-byte slot per joint.
+  const __m256d lo01 = _mm256_unpacklo_pd(fx, fy), hi01 = _mm256_unpackhi_pd(fx, fy);
+  const __m256d lo23 = _mm256_unpacklo_pd(m1, m2), hi23 = _mm256_unpackhi_pd(m1, m2);
+  const __m256d slot[4] = {
+      _mm256_permute2f128_pd(lo01, lo23, 0x20), _mm256_permute2f128_pd(hi01, hi23, 0x20),
+      _mm256_permute2f128_pd(lo01, lo23, 0x31), _mm256_permute2f128_pd(hi01, hi23, 0x31)};
+  alignas(32) double t_lane[4];
+  _mm256_store_pd(t_lane, t);
+  if (taken == 0xf) {
+    _mm256_storeu_pd(v.gap + k, g);
+    _mm256_storeu_pd(v.rotation + k, th);
+    for (int l = 0; l < 4; ++l) {
+      for (int e = 0; e < ne; ++e) v.tau[(k + l) * ne + e] = t_lane[l];
+      _mm256_storeu_pd(v.slots + 4 * (k + l), slot[l]);
+    }
+    return;
+  }
+  alignas(32) double g_lane[4], th_lane[4];
+  _mm256_store_pd(g_lane, g);
+  _mm256_store_pd(th_lane, th);
+  for (int l = 0; l < 4; ++l) {
+    if (!(taken >> l & 1)) {
+      rest.push_back(std::int32_t(k + l));
+      continue;
+    }
+    v.gap[k + l] = g_lane[l];
+    v.rotation[k + l] = th_lane[l];
+    for (int e = 0; e < ne; ++e) v.tau[(k + l) * ne + e] = t_lane[l];
+    _mm256_storeu_pd(v.slots + 4 * (k + l), slot[l]);
+  }
+}
+
+}  // namespace
+
 ROCKCAL_AVX2 void advance_intact_joints(const IntactJointsView& v, std::size_t begin,
                                         std::size_t end, std::vector<std::int32_t>& rest) {
-  const int ne = v.element_count;
-  const __m256d zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
-  const __m256d half = _mm256_set1_pd(0.5), two = _mm256_set1_pd(2.0), one = _mm256_set1_pd(1.0);
-  const __m256d third = _mm256_set1_pd(1.0 / 3.0), inv_n = _mm256_set1_pd(1.0 / ne);
-  const __m256d dt = _mm256_set1_pd(v.timestep), tan_phi = _mm256_set1_pd(v.tan_friction_angle);
-  const __m128i tau_stride = _mm_set_epi32(3 * ne, 2 * ne, ne, 0);
+  // Chunks of kChunk blocks: the kinematics of all, then the law of all (an L1-sized buffer).
+  constexpr std::size_t kChunk = 8;
+  BlockKinematics kin[kChunk];
   std::size_t k = begin;
-  for (; k + 4 <= end; k += 4) {
-    std::uint32_t flags;
-    __builtin_memcpy(&flags, v.intact + k, 4);
-    if (flags == 0) {
-      for (std::size_t q = k; q < k + 4; ++q) rest.push_back(std::int32_t(q));
-      continue;
-    }
-    int intact_lanes = 0;
-    for (int q = 0; q < 4; ++q) intact_lanes |= (v.intact[k + q] != 0) << q;
-    const Lanes i{v.first + k}, j{v.second + k};
-    // Kinematics (World::flat_joint_kinematics).
-    const __m256d xi = gather(v.x, i), yi = gather(v.y, i), xj = gather(v.x, j),
-                  yj = gather(v.y, j);
-    const __m256d ri = gather(v.radius, i), rj = gather(v.radius, j);
-    const __m256d dx = _mm256_sub_pd(xj, xi), dy = _mm256_sub_pd(yj, yi);
-    const __m256d dist =
-        _mm256_sqrt_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)));
-    const __m256d inv_dist = _mm256_div_pd(one, dist);
-    const __m256d nx = _mm256_mul_pd(dx, inv_dist), ny = _mm256_mul_pd(dy, inv_dist);
-    const __m256d gc = _mm256_sub_pd(_mm256_sub_pd(dist, ri), rj);
-    const __m256d arm = _mm256_add_pd(ri, _mm256_mul_pd(half, gc));
-    const __m256d cx = _mm256_add_pd(xi, _mm256_mul_pd(arm, nx));
-    const __m256d cy = _mm256_add_pd(yi, _mm256_mul_pd(arm, ny));
-    const __m256d a1x = _mm256_sub_pd(cx, xi), a1y = _mm256_sub_pd(cy, yi);
-    const __m256d a2x = _mm256_sub_pd(cx, xj), a2y = _mm256_sub_pd(cy, yj);
-    const __m256d wi = gather(v.spin, i), wj = gather(v.spin, j);
-    const __m256d v1x = _mm256_sub_pd(gather(v.vx, i), _mm256_mul_pd(wi, a1y));
-    const __m256d v1y = _mm256_add_pd(gather(v.vy, i), _mm256_mul_pd(wi, a1x));
-    const __m256d v2x = _mm256_sub_pd(gather(v.vx, j), _mm256_mul_pd(wj, a2y));
-    const __m256d v2y = _mm256_add_pd(gather(v.vy, j), _mm256_mul_pd(wj, a2x));
-    const __m256d dux = _mm256_mul_pd(_mm256_sub_pd(v2x, v1x), dt);
-    const __m256d duy = _mm256_mul_pd(_mm256_sub_pd(v2y, v1y), dt);
-    const __m256d tx = _mm256_xor_pd(ny, sign), ty = nx;
-    const __m256d dUn = _mm256_add_pd(_mm256_mul_pd(dux, nx), _mm256_mul_pd(duy, ny));
-    const __m256d dUs = _mm256_add_pd(_mm256_mul_pd(dux, tx), _mm256_mul_pd(duy, ty));
-    const __m256d dtheta = _mm256_mul_pd(_mm256_sub_pd(wj, wi), dt);
-    // Law, intact fast path (advance_interface).
-    const __m256d hl = _mm256_loadu_pd(v.half_length + k), kn = _mm256_loadu_pd(v.kn + k);
-    const __m256d g = _mm256_add_pd(_mm256_loadu_pd(v.gap + k), dUn);
-    const __m256d th = _mm256_add_pd(_mm256_loadu_pd(v.rotation + k), dtheta);
-    const __m128i tau_index = _mm_add_epi32(_mm_set1_epi32(int(k) * ne), tau_stride);
-    const __m256d t =
-        _mm256_sub_pd(gather(v.tau, tau_index), _mm256_mul_pd(_mm256_loadu_pd(v.ks + k), dUs));
-    const __m256d length = _mm256_mul_pd(_mm256_mul_pd(two, hl), inv_n);
-    const __m256d outer = _mm256_sub_pd(hl, _mm256_mul_pd(half, length));
-    const __m256d sigma_max =
-        _mm256_mul_pd(kn, _mm256_add_pd(g, _mm256_mul_pd(magnitude(th, zero, sign), outer)));
-    __m256d strength =
-        _mm256_sub_pd(_mm256_loadu_pd(v.cohesion + k), _mm256_mul_pd(sigma_max, tan_phi));
-    strength = _mm256_blendv_pd(strength, zero, _mm256_cmp_pd(strength, zero, _CMP_LT_OQ));
-    const __m256d elastic =
-        _mm256_and_pd(_mm256_cmp_pd(sigma_max, _mm256_loadu_pd(v.tensile + k), _CMP_LT_OQ),
-                      _mm256_cmp_pd(magnitude(t, zero, sign), strength, _CMP_LT_OQ));
-    // Lanes the kernel takes: intact and staying elastic. A lane that is not intact was computed
-    // on state it does not stand for and is simply not used.
-    const int taken = intact_lanes & _mm256_movemask_pd(elastic);
-    if (taken == 0) {
-      for (std::size_t q = k; q < k + 4; ++q) rest.push_back(std::int32_t(q));
-      continue;
-    }
-    const __m256d area = _mm256_mul_pd(two, hl);
-    const __m256d fn = _mm256_mul_pd(_mm256_mul_pd(kn, area), g);
-    const __m256d fs = _mm256_mul_pd(t, area);
-    const __m256d moment = _mm256_mul_pd(
-        _mm256_mul_pd(
-            _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(_mm256_xor_pd(kn, sign), th), area), hl), hl),
-        third);
-    // Force on piece 2 and the moments about each centre (World::flat_joint_forces).
-    const __m256d minus_fn = _mm256_xor_pd(fn, sign);
-    const __m256d fx = _mm256_add_pd(_mm256_mul_pd(minus_fn, nx), _mm256_mul_pd(fs, tx));
-    const __m256d fy = _mm256_add_pd(_mm256_mul_pd(minus_fn, ny), _mm256_mul_pd(fs, ty));
-    const __m256d m1 = _mm256_add_pd(_mm256_xor_pd(moment, sign),
-                                     _mm256_sub_pd(_mm256_mul_pd(a1x, _mm256_xor_pd(fy, sign)),
-                                                   _mm256_mul_pd(a1y, _mm256_xor_pd(fx, sign))));
-    const __m256d m2 =
-        _mm256_add_pd(moment, _mm256_sub_pd(_mm256_mul_pd(a2x, fy), _mm256_mul_pd(a2y, fx)));
-    // Transpose (fx, fy, m1, m2) x 4 joints into one 32-byte slot per joint.
-    const __m256d lo01 = _mm256_unpacklo_pd(fx, fy), hi01 = _mm256_unpackhi_pd(fx, fy);
-    const __m256d lo23 = _mm256_unpacklo_pd(m1, m2), hi23 = _mm256_unpackhi_pd(m1, m2);
-    const __m256d slot[4] = {
-        _mm256_permute2f128_pd(lo01, lo23, 0x20), _mm256_permute2f128_pd(hi01, hi23, 0x20),
-        _mm256_permute2f128_pd(lo01, lo23, 0x31), _mm256_permute2f128_pd(hi01, hi23, 0x31)};
-    alignas(32) double t_lane[4];
-    _mm256_store_pd(t_lane, t);
-    if (taken == 0xf) {
-      _mm256_storeu_pd(v.gap + k, g);
-      _mm256_storeu_pd(v.rotation + k, th);
-      for (int q = 0; q < 4; ++q) {
-        for (int e = 0; e < ne; ++e) v.tau[(k + q) * ne + e] = t_lane[q];
-        _mm256_storeu_pd(v.slots + 4 * (k + q), slot[q]);
-      }
-      continue;
-    }
-    alignas(32) double g_lane[4], th_lane[4];
-    _mm256_store_pd(g_lane, g);
-    _mm256_store_pd(th_lane, th);
-    for (int q = 0; q < 4; ++q) {
-      if (!(taken >> q & 1)) {
-        rest.push_back(std::int32_t(k + q));
-        continue;
-      }
-      v.gap[k + q] = g_lane[q];
-      v.rotation[k + q] = th_lane[q];
-      for (int e = 0; e < ne; ++e) v.tau[(k + q) * ne + e] = t_lane[q];
-      _mm256_storeu_pd(v.slots + 4 * (k + q), slot[q]);
-    }
+  while (k + 4 <= end) {
+    const std::size_t blocks = std::min(kChunk, (end - k) / 4);
+    for (std::size_t b = 0; b < blocks; ++b) block_kinematics(v, k + 4 * b, kin[b]);
+    for (std::size_t b = 0; b < blocks; ++b) block_law(v, k + 4 * b, kin[b], rest);
+    k += 4 * blocks;
   }
   for (; k < end; ++k) rest.push_back(std::int32_t(k));
 }
