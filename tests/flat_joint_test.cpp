@@ -45,10 +45,7 @@ double shear_resultant(const World& w) {
   return w.slot_fx(0) * (-dy / d) + w.slot_fy(0) * (dx / d);
 }
 
-void set_strengths(World& w, double value) {
-  w.joints.tensile[0] = value;
-  w.joints.cohesion[0] = value;
-}
+void set_strengths(World& w, double value) { w.joints.set_strength(0, value, value); }
 
 TEST(FlatJoint, ParametersFromDeformability) {
   World w = two_grains();

@@ -53,6 +53,7 @@ namespace {
 struct BlockKinematics {
   __m256d nx, ny, a1x, a1y, a2x, a2y, dUn, dUs, dtheta;
 };
+static_assert(sizeof(BlockKinematics) == 9 * sizeof(__m256d), "hand_back reads it as an array");
 
 ROCKCAL_AVX2 inline void block_kinematics(const IntactJointsView& v, std::size_t k,
                                           BlockKinematics& out) {
@@ -90,6 +91,21 @@ ROCKCAL_AVX2 inline void block_kinematics(const IntactJointsView& v, std::size_t
   out.dtheta = _mm256_mul_pd(_mm256_sub_pd(wj, wi), dt);
 }
 
+// Hands lanes back to the scalar law with their kinematics (the same bits kinematics_of gives), so
+// the scalar law does not recompute them.
+ROCKCAL_AVX2 inline void hand_back(const IntactJointsView& v, std::size_t k, int lanes,
+                                   const BlockKinematics& q, std::vector<std::int32_t>& rest) {
+  alignas(32) double lane[9][4];
+  const __m256d* field = &q.nx;
+  for (int f = 0; f < 9; ++f) _mm256_store_pd(lane[f], field[f]);
+  for (int l = 0; l < 4; ++l) {
+    if (!(lanes >> l & 1)) continue;
+    double* out = v.kinematics + 9 * (k + l);
+    for (int f = 0; f < 9; ++f) out[f] = lane[f][l];
+    rest.push_back(std::int32_t(k + l));
+  }
+}
+
 // Pass 2: the intact fast path of advance_interface and the slot of World::flat_joint_forces
 // for the lanes that are intact and stay elastic; the other lanes go to `rest`.
 ROCKCAL_AVX2 inline void block_law(const IntactJointsView& v, std::size_t k,
@@ -98,7 +114,7 @@ ROCKCAL_AVX2 inline void block_law(const IntactJointsView& v, std::size_t k,
   std::uint32_t flags;
   __builtin_memcpy(&flags, v.intact + k, 4);
   if (flags == 0) {
-    for (std::size_t l = k; l < k + 4; ++l) rest.push_back(std::int32_t(l));
+    hand_back(v, k, 0xf, q, rest);
     return;
   }
   int intact_lanes = 0;
@@ -117,17 +133,21 @@ ROCKCAL_AVX2 inline void block_law(const IntactJointsView& v, std::size_t k,
   const __m256d outer = _mm256_sub_pd(hl, _mm256_mul_pd(half, length));
   const __m256d sigma_max =
       _mm256_mul_pd(kn, _mm256_add_pd(g, _mm256_mul_pd(magnitude(th, zero, sign), outer)));
-  __m256d strength =
-      _mm256_sub_pd(_mm256_loadu_pd(v.cohesion + k), _mm256_mul_pd(sigma_max, tan_phi));
+  __m256d strength = _mm256_sub_pd(
+      v.uniform_strength ? _mm256_set1_pd(v.cohesion[0]) : _mm256_loadu_pd(v.cohesion + k),
+      _mm256_mul_pd(sigma_max, tan_phi));
   strength = _mm256_blendv_pd(strength, zero, _mm256_cmp_pd(strength, zero, _CMP_LT_OQ));
   const __m256d elastic =
-      _mm256_and_pd(_mm256_cmp_pd(sigma_max, _mm256_loadu_pd(v.tensile + k), _CMP_LT_OQ),
+      _mm256_and_pd(_mm256_cmp_pd(sigma_max,
+                                  v.uniform_strength ? _mm256_set1_pd(v.tensile[0])
+                                                     : _mm256_loadu_pd(v.tensile + k),
+                                  _CMP_LT_OQ),
                     _mm256_cmp_pd(magnitude(t, zero, sign), strength, _CMP_LT_OQ));
   // Lanes the kernel takes: intact and staying elastic. A lane that is not intact was computed
   // on state it does not stand for and is simply not used.
   const int taken = intact_lanes & _mm256_movemask_pd(elastic);
   if (taken == 0) {
-    for (std::size_t l = k; l < k + 4; ++l) rest.push_back(std::int32_t(l));
+    hand_back(v, k, 0xf, q, rest);
     return;
   }
   const __m256d area = _mm256_mul_pd(two, hl);
@@ -147,42 +167,48 @@ ROCKCAL_AVX2 inline void block_law(const IntactJointsView& v, std::size_t k,
                                                  _mm256_mul_pd(q.a1y, _mm256_xor_pd(fx, sign))));
   const __m256d m2 =
       _mm256_add_pd(moment, _mm256_sub_pd(_mm256_mul_pd(q.a2x, fy), _mm256_mul_pd(q.a2y, fx)));
-  // Transpose (fx, fy, m1, m2) x 4 joints into one 32-byte slot per joint.
-  const __m256d lo01 = _mm256_unpacklo_pd(fx, fy), hi01 = _mm256_unpackhi_pd(fx, fy);
-  const __m256d lo23 = _mm256_unpacklo_pd(m1, m2), hi23 = _mm256_unpackhi_pd(m1, m2);
-  const __m256d slot[4] = {
-      _mm256_permute2f128_pd(lo01, lo23, 0x20), _mm256_permute2f128_pd(hi01, hi23, 0x20),
-      _mm256_permute2f128_pd(lo01, lo23, 0x31), _mm256_permute2f128_pd(hi01, hi23, 0x31)};
-  alignas(32) double t_lane[4];
+  alignas(32) double t_lane[4], fx_lane[4], fy_lane[4], m1_lane[4], m2_lane[4];
   _mm256_store_pd(t_lane, t);
+  _mm256_store_pd(fx_lane, fx);
+  _mm256_store_pd(fy_lane, fy);
+  _mm256_store_pd(m1_lane, m1);
+  _mm256_store_pd(m2_lane, m2);
+  const auto write_entries = [&](int l) {
+    double* a = v.entries + 3 * std::size_t(v.first_entry[k + l]);
+    double* b = v.entries + 3 * std::size_t(v.second_entry[k + l]);
+    a[0] = -fx_lane[l];
+    a[1] = -fy_lane[l];
+    a[2] = m1_lane[l];
+    b[0] = fx_lane[l];
+    b[1] = fy_lane[l];
+    b[2] = m2_lane[l];
+  };
   if (taken == 0xf) {
     _mm256_storeu_pd(v.gap + k, g);
     _mm256_storeu_pd(v.rotation + k, th);
     for (int l = 0; l < 4; ++l) {
       for (int e = 0; e < ne; ++e) v.tau[(k + l) * ne + e] = t_lane[l];
-      _mm256_storeu_pd(v.slots + 4 * (k + l), slot[l]);
+      write_entries(l);
     }
     return;
   }
   alignas(32) double g_lane[4], th_lane[4];
   _mm256_store_pd(g_lane, g);
   _mm256_store_pd(th_lane, th);
+  hand_back(v, k, ~taken & 0xf, q, rest);
   for (int l = 0; l < 4; ++l) {
-    if (!(taken >> l & 1)) {
-      rest.push_back(std::int32_t(k + l));
-      continue;
-    }
+    if (!(taken >> l & 1)) continue;
     v.gap[k + l] = g_lane[l];
     v.rotation[k + l] = th_lane[l];
     for (int e = 0; e < ne; ++e) v.tau[(k + l) * ne + e] = t_lane[l];
-    _mm256_storeu_pd(v.slots + 4 * (k + l), slot[l]);
+    write_entries(l);
   }
 }
 
 }  // namespace
 
-ROCKCAL_AVX2 void advance_intact_joints(const IntactJointsView& v, std::size_t begin,
-                                        std::size_t end, std::vector<std::int32_t>& rest) {
+ROCKCAL_AVX2 std::size_t advance_intact_joints(const IntactJointsView& v, std::size_t begin,
+                                               std::size_t end, std::vector<std::int32_t>& rest) {
   // Chunks of kChunk blocks: the kinematics of all, then the law of all (an L1-sized buffer).
   constexpr std::size_t kChunk = 8;
   BlockKinematics kin[kChunk];
@@ -193,7 +219,9 @@ ROCKCAL_AVX2 void advance_intact_joints(const IntactJointsView& v, std::size_t b
     for (std::size_t b = 0; b < blocks; ++b) block_law(v, k + 4 * b, kin[b], rest);
     k += 4 * blocks;
   }
+  const std::size_t tail = k;
   for (; k < end; ++k) rest.push_back(std::int32_t(k));
+  return tail;
 }
 
 }  // namespace rockcal::solver

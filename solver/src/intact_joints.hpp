@@ -18,9 +18,15 @@ struct IntactJointsView {
   // Joints.
   const std::int32_t *first, *second;
   const double *half_length, *kn, *ks, *tensile, *cohesion;
+  bool uniform_strength;         // every joint has tensile[0] and cohesion[0]
   double *gap, *rotation, *tau;  // tau: element_count entries per joint
   const std::uint8_t* intact;
-  double* slots;  // 4 per joint: force on the second particle (x, y), moment on each
+  // Per joint, its two CSR entries (fx, fy, moment: 3 doubles each) in `entries`: the first
+  // particle's gets (-fx, -fy, its moment), the second's (fx, fy, its moment).
+  double* entries;
+  const std::int32_t *first_entry, *second_entry;
+  // 9 per joint (World::JointKinematics): written for each joint handed back to the scalar law.
+  double* kinematics;
   double timestep;
   double tan_friction_angle;
   int element_count;
@@ -33,8 +39,10 @@ void set_intact_joint_kernel_enabled(bool enabled);
 bool intact_joint_kernel_enabled();
 
 // Advances the joints of [begin, end) it can take and appends every other joint of the range to
-// `rest`, in ascending order. Requires intact_joint_kernel_available().
-void advance_intact_joints(const IntactJointsView& v, std::size_t begin, std::size_t end,
-                           std::vector<std::int32_t>& rest);
+// `rest`, in ascending order, with its kinematics in `kinematics`, except for the last few joints
+// that fill no block of four: returns where they start (their kinematics are not computed).
+// Requires intact_joint_kernel_available().
+std::size_t advance_intact_joints(const IntactJointsView& v, std::size_t begin, std::size_t end,
+                                  std::vector<std::int32_t>& rest);
 
 }  // namespace rockcal::solver

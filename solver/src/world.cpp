@@ -59,6 +59,8 @@ void FlatJointSet::add(std::int32_t i, std::int32_t j, double r_i, double r_j,
   ks.push_back(k_normal / o.stiffness_ratio);
   tensile.push_back(o.tensile_strength);
   cohesion.push_back(o.cohesion);
+  uniform_strength =
+      uniform_strength && tensile.back() == tensile.front() && cohesion.back() == cohesion.front();
   gap.push_back(initial_gap);
   rotation.push_back(0.0);
   for (int e = 0; e < element_count; ++e) {
@@ -78,6 +80,8 @@ inline double moment_of(double ax, double ay, double fx, double fy) { return ax 
 }  // namespace
 
 World::JointKinematics World::kinematics_of(std::size_t k) const {
+  static_assert(sizeof(JointKinematics) == 9 * sizeof(double),
+                "the intact-joint kernel writes kinematics as 9 doubles per joint");
   const Particles& p = particles;
   const double dt = timestep;
   const std::int32_t i = joints.first[k], j = joints.second[k];
@@ -112,7 +116,7 @@ void World::advance_joint(std::size_t k, const JointKinematics& q, long& nt, lon
                           std::vector<CrackEvent>& log) {
   const int ne = joints.element_count;
   if (joints.removed[k]) {
-    slots_[k] = Slot{0.0, 0.0, 0.0, 0.0};
+    set_slot(k, 0.0, 0.0, 0.0, 0.0);
     return;
   }
   const double nx = q.nx, ny = q.ny, tx = -ny, ty = nx;
@@ -149,8 +153,8 @@ void World::advance_joint(std::size_t k, const JointKinematics& q, long& nt, lon
   // Force on piece 2: -F_n n + F_s t (F_n tension positive); moments r x F about each centre.
   const double fx = -r.normal_force * nx + r.shear_force * tx;
   const double fy = -r.normal_force * ny + r.shear_force * ty;
-  slots_[k] = Slot{fx, fy, -r.moment + moment_of(q.a1x, q.a1y, -fx, -fy),
-                   r.moment + moment_of(q.a2x, q.a2y, fx, fy)};
+  set_slot(k, fx, fy, -r.moment + moment_of(q.a1x, q.a1y, -fx, -fy),
+           r.moment + moment_of(q.a2x, q.a2y, fx, fy));
   // A fully broken interface whose faces separated by more than its length is deleted; the
   // pair then falls back to the linear model at the next rebuild (Potyondy 2012).
   if (r.tensile_breaks + r.shear_breaks > 0 || joints.gap[k] > 2.0 * props.half_length) {
@@ -213,23 +217,28 @@ void World::flat_joints_by_block() {
                               joints.ks.data(),
                               joints.tensile.data(),
                               joints.cohesion.data(),
+                              joints.uniform_strength,
                               joints.gap.data(),
                               joints.rotation.data(),
                               joints.tau.data(),
                               joints.intact.data(),
-                              reinterpret_cast<double*>(slots_.data()),
+                              reinterpret_cast<double*>(contributions_.data()),
+                              first_entry_.data(),
+                              second_entry_.data(),
+                              reinterpret_cast<double*>(kinematics_.data()),
                               timestep,
                               joints.tan_friction_angle,
                               joints.element_count};
   scratch.rest.clear();
-  advance_intact_joints(view, begin, end, scratch.rest);
+  const std::size_t tail = advance_intact_joints(view, begin, end, scratch.rest);
   long nt = 0, ns = 0;
   for (const std::int32_t k : scratch.rest) {
     if (joints.removed[k]) {
-      slots_[k] = Slot{0.0, 0.0, 0.0, 0.0};
+      set_slot(k, 0.0, 0.0, 0.0, 0.0);
       continue;
     }
-    advance_joint<kLog>(std::size_t(k), kinematics_of(std::size_t(k)), nt, ns, scratch.cracks);
+    const std::size_t j = std::size_t(k);
+    advance_joint<kLog>(j, j < tail ? kinematics_[j] : kinematics_of(j), nt, ns, scratch.cracks);
   }
   scratch.tensile_breaks = nt;
   scratch.shear_breaks = ns;
@@ -270,7 +279,7 @@ void World::linear_forces() {
     const double reach = ri + rj;
     if (dist2 >= reach * reach) {
       contacts.shear_force[k] = 0.0;  // separated: history ends
-      slots_[s] = Slot{0.0, 0.0, 0.0, 0.0};
+      set_slot(s, 0.0, 0.0, 0.0, 0.0);
       continue;
     }
     const double dist = std::sqrt(dist2);
@@ -292,8 +301,8 @@ void World::linear_forces() {
     if (std::fabs(fs) > limit) fs = std::copysign(limit, fs);
     contacts.shear_force[k] = fs;
     const double fx = fn * nx + fs * tx, fy = fn * ny + fs * ty;  // on piece 2
-    slots_[s] = Slot{fx, fy, moment_of(cx - p.x[i], cy - p.y[i], -fx, -fy),
-                     moment_of(cx - p.x[j], cy - p.y[j], fx, fy)};
+    set_slot(s, fx, fy, moment_of(cx - p.x[i], cy - p.y[i], -fx, -fy),
+             moment_of(cx - p.x[j], cy - p.y[j], fx, fy));
   }
 }
 
@@ -323,20 +332,16 @@ void World::gather_and_integrate() {
   const std::size_t n = p.size();
   const double dt = timestep, alpha = control.local_damping;
   const std::int32_t* offset = incident_offset_.data();
-  const std::int32_t* incident = incident_.data();
-  const Slot* slots = slots_.data();
+  const Contribution* entries = contributions_.data();
   double max_sq = 0.0;
 #pragma omp for schedule(static) nowait
   for (std::size_t i = 0; i < n; ++i) {
-    // Sum of this particle's slots in CSR order: the same order whatever the thread count.
+    // Sum of this particle's entries in CSR order: the same order whatever the thread count.
     double fx = wall_fx_[i], fy = wall_fy_[i], m = 0.0;
     for (std::int32_t e = offset[i]; e < offset[i + 1]; ++e) {
-      const std::int32_t code = incident[e];
-      const Slot& slot = slots[code >> 1];
-      const double sign = (code & 1) ? 1.0 : -1.0;
-      fx += sign * slot.fx;
-      fy += sign * slot.fy;
-      m += (code & 1) ? slot.moment_second : slot.moment_first;
+      fx += entries[e].fx;
+      fy += entries[e].fy;
+      m += entries[e].moment;
     }
     p.fx[i] = fx;
     p.fy[i] = fy;
@@ -480,7 +485,6 @@ void World::rebuild() {
 
   // CSR of incident slots per particle, in slot order (the fixed summation order).
   const std::size_t slots = joints.size() + contacts.size();
-  slots_.assign(slots, Slot{0.0, 0.0, 0.0, 0.0});
   kinematics_.resize(joints.size());
   incident_offset_.assign(n + 1, 0);
   wall_fx_.assign(n, 0.0);
@@ -501,13 +505,15 @@ void World::rebuild() {
     ++incident_offset_[b + 1];
   }
   for (std::size_t i = 0; i < n; ++i) incident_offset_[i + 1] += incident_offset_[i];
-  incident_.assign(incident_offset_[n], 0);
+  contributions_.assign(std::size_t(incident_offset_[n]), Contribution{0.0, 0.0, 0.0});
+  first_entry_.resize(slots);
+  second_entry_.resize(slots);
   std::vector<std::int32_t> fill(incident_offset_.begin(), incident_offset_.end() - 1);
   for (std::size_t s = 0; s < slots; ++s) {
     std::int32_t a, b;
     pair_of(s, a, b);
-    incident_[fill[a]++] = std::int32_t(s) << 1;
-    incident_[fill[b]++] = (std::int32_t(s) << 1) | 1;
+    first_entry_[s] = fill[a]++;
+    second_entry_[s] = fill[b]++;
   }
 
   for (Wall& w : walls) {
@@ -639,7 +645,8 @@ double World::mechanical_ratio() const {
   const Particles& p = particles;
   double unbalanced = 0.0, applied = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) unbalanced += std::hypot(p.fx[i], p.fy[i]);
-  for (const Slot& s : slots_) applied += std::hypot(s.fx, s.fy);
+  for (std::size_t s = 0; s < second_entry_.size(); ++s)
+    applied += std::hypot(slot_fx(s), slot_fy(s));
   for (const Wall& w : walls) applied += w.force;
   return applied > 0.0 ? unbalanced / applied : 0.0;
 }

@@ -42,7 +42,20 @@ struct FlatJointSet {
   std::vector<std::uint8_t> state;    // ElementState, same layout
   std::vector<std::uint8_t> removed;  // no bonded element and faces far apart
   std::vector<std::uint8_t> intact;   // every element still bonded (fast path)
+  // Whether every joint has the same tensile strength and cohesion (the first joint's): the
+  // four-wide kernel then reads these two numbers instead of two arrays per step. Strengths
+  // changed after add() go through set_strength, which keeps this right.
+  bool uniform_strength = true;
   std::size_t size() const { return first.size(); }
+  void set_strength(std::size_t k, double tensile_strength, double cohesion_strength) {
+    tensile[k] = tensile_strength;
+    cohesion[k] = cohesion_strength;
+    uniform_strength =
+        uniform_strength && tensile_strength == tensile[0] && cohesion_strength == cohesion[0];
+    if (k == 0)
+      for (std::size_t q = 1; q < size() && uniform_strength; ++q)
+        uniform_strength = tensile[q] == tensile[0] && cohesion[q] == cohesion[0];
+  }
   void add(std::int32_t i, std::int32_t j, double r_i, double r_j, const FlatJointOptions& o,
            double initial_gap = 0.0, bool bonded = true);
   // Makes every element of joint k unbonded (a slit or gapped interface).
@@ -129,8 +142,9 @@ class World {
 
   // Contact forces, gather and walls for the current configuration (a step without integration).
   void compute_loads();
-  double slot_fx(std::size_t slot) const { return slots_[slot].fx; }
-  double slot_fy(std::size_t slot) const { return slots_[slot].fy; }
+  // Force of contact `slot` (flat joints first, then linear pairs) on its second particle.
+  double slot_fx(std::size_t slot) const { return contributions_[second_entry_[slot]].fx; }
+  double slot_fy(std::size_t slot) const { return contributions_[second_entry_[slot]].fy; }
   // Normal force (tension +) of bond k in its current state, and its moment on piece 2.
   double bond_normal_force(std::size_t k) const;
   double bond_moment(std::size_t k) const;
@@ -168,20 +182,28 @@ class World {
   std::vector<ThreadScratch> scratch_{1};
   bool needs_rebuild() const;
 
-  // One force slot per contact (flat joints first, then linear pairs): the force on the second
-  // particle (the first gets its negative) and the moment on each; one cache line half each.
-  struct Slot {
-    double fx, fy, moment_first, moment_second;
+  // What each contact (flat joints first, then linear pairs) does to each of its particles,
+  // written by the contact straight into the particle's CSR entry: the force on the first
+  // particle is the negative of the force on the second. The gather then sums each particle's
+  // entries in CSR order (slot order), the same order whatever the thread count, reading them
+  // one after the other instead of through an index.
+  struct Contribution {
+    double fx, fy, moment;
   };
-  std::vector<Slot> slots_;
+  std::vector<Contribution> contributions_;               // CSR order
+  std::vector<std::int32_t> first_entry_, second_entry_;  // per slot: its two CSR entries
+  void set_slot(std::size_t s, double fx, double fy, double moment_first, double moment_second) {
+    contributions_[first_entry_[s]] = {-fx, -fy, moment_first};
+    contributions_[second_entry_[s]] = {fx, fy, moment_second};
+  }
   // Per flat joint, written by flat_joint_kinematics and read by flat_joint_forces in the same
   // step: contact frame, lever arms x_c - x_1 and x_c - x_2, relative increments.
   struct JointKinematics {
     double nx, ny, a1x, a1y, a2x, a2y, dUn, dUs, dtheta;
   };
   std::vector<JointKinematics> kinematics_;
-  std::vector<double> wall_fx_, wall_fy_;  // wall loads on particles, zero outside near-lists
-  std::vector<std::int32_t> incident_offset_, incident_;  // CSR: slot*2 + (particle is second)
+  std::vector<double> wall_fx_, wall_fy_;      // wall loads on particles, zero outside near-lists
+  std::vector<std::int32_t> incident_offset_;  // CSR: each particle's first entry
   double max_disp_sq_ = 0.0;
   double max_radius_ = 0.0;
   bool built_ = false;
