@@ -5,6 +5,7 @@ add_library(rockcal_solver
   src/neighbor_list.cpp
   src/world.cpp
   src/intact_joints.cpp
+  src/integrate_particles.cpp
   src/genesis.cpp
   src/elastic_constants.cpp
   src/lab_test.cpp

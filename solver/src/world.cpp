@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "intact_joints.hpp"
+#include "integrate_particles.hpp"
 #include "neighbor_list.hpp"
 
 namespace rockcal::solver {
@@ -333,11 +334,9 @@ void World::gather_and_integrate() {
   const double dt = timestep, alpha = control.local_damping;
   const std::int32_t* offset = incident_offset_.data();
   const Contribution* entries = contributions_.data();
-  double max_sq = 0.0;
-#pragma omp for schedule(static) nowait
-  for (std::size_t i = 0; i < n; ++i) {
-    // Sum of this particle's entries in CSR order: the same order whatever the thread count.
-    double fx = wall_fx_[i], fy = wall_fy_[i], m = 0.0;
+  // Sum of a particle's entries in CSR order: the same order whatever the thread count.
+  const auto gather = [&](std::size_t i, double& fx, double& fy, double& m) {
+    fx = wall_fx_[i], fy = wall_fy_[i], m = 0.0;
     for (std::int32_t e = offset[i]; e < offset[i + 1]; ++e) {
       fx += entries[e].fx;
       fy += entries[e].fy;
@@ -346,23 +345,55 @@ void World::gather_and_integrate() {
     p.fx[i] = fx;
     p.fy[i] = fy;
     p.moment[i] = m;
-    if constexpr (kIntegrate) {
-      if (!p.fixed[i]) {
-        // Local damping (Cundall 1987): F_d = -alpha |F| sign(v), per degree of freedom.
-        const double vx = p.vx[i], vy = p.vy[i], w = p.spin[i];
-        const double dfx = fx - alpha * std::fabs(fx) * ((vx > 0) - (vx < 0));
-        const double dfy = fy - alpha * std::fabs(fy) * ((vy > 0) - (vy < 0));
-        const double dm = m - alpha * std::fabs(m) * ((w > 0) - (w < 0));
-        p.vx[i] = vx + dfx * p.inv_mass[i] * dt;
-        p.vy[i] = vy + dfy * p.inv_mass[i] * dt;
-        p.spin[i] = w + dm * p.inv_inertia[i] * dt;
+  };
+  double max_sq = 0.0;
+  if (kIntegrate && vector_kernel_) {
+    // The gather, then the four-wide integration (integrate_particles.hpp) of this thread's
+    // particles: the same split of particles as the joints' blocks.
+    const std::size_t team = std::size_t(omp_get_num_threads()), me = omp_get_thread_num();
+    const std::size_t begin = n * me / team, end = n * (me + 1) / team;
+    double fx, fy, m;
+    for (std::size_t i = begin; i < end; ++i) gather(i, fx, fy, m);
+    const ParticleStepView view{p.x.data(),
+                                p.y.data(),
+                                p.vx.data(),
+                                p.vy.data(),
+                                p.spin.data(),
+                                p.rotation.data(),
+                                p.fx.data(),
+                                p.fy.data(),
+                                p.moment.data(),
+                                p.inv_mass.data(),
+                                p.inv_inertia.data(),
+                                p.x_at_build.data(),
+                                p.y_at_build.data(),
+                                p.fixed.data(),
+                                dt,
+                                alpha};
+    max_sq = integrate_particles(view, begin, end);
+  } else {
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i) {
+      double fx, fy, m;
+      gather(i, fx, fy, m);
+      if constexpr (kIntegrate) {
+        if (!p.fixed[i]) {
+          // Local damping (Cundall 1987): F_d = -alpha |F| sign(v), per degree of freedom.
+          const double vx = p.vx[i], vy = p.vy[i], w = p.spin[i];
+          const double dfx = fx - alpha * std::fabs(fx) * ((vx > 0) - (vx < 0));
+          const double dfy = fy - alpha * std::fabs(fy) * ((vy > 0) - (vy < 0));
+          const double dm = m - alpha * std::fabs(m) * ((w > 0) - (w < 0));
+          p.vx[i] = vx + dfx * p.inv_mass[i] * dt;
+          p.vy[i] = vy + dfy * p.inv_mass[i] * dt;
+          p.spin[i] = w + dm * p.inv_inertia[i] * dt;
+        }
+        p.x[i] += p.vx[i] * dt;
+        p.y[i] += p.vy[i] * dt;
+        p.rotation[i] += p.spin[i] * dt;
+        const double ddx = p.x[i] - p.x_at_build[i], ddy = p.y[i] - p.y_at_build[i];
+        const double d2 = ddx * ddx + ddy * ddy;
+        max_sq = max_sq > d2 ? max_sq : d2;
       }
-      p.x[i] += p.vx[i] * dt;
-      p.y[i] += p.vy[i] * dt;
-      p.rotation[i] += p.spin[i] * dt;
-      const double ddx = p.x[i] - p.x_at_build[i], ddy = p.y[i] - p.y_at_build[i];
-      const double d2 = ddx * ddx + ddy * ddy;
-      max_sq = max_sq > d2 ? max_sq : d2;
     }
   }
   // Read by finish_step after the parallel region has joined.
