@@ -232,14 +232,32 @@ void World::flat_joints_by_block() {
                               joints.element_count};
   scratch.rest.clear();
   const std::size_t tail = advance_intact_joints(view, begin, end, scratch.rest);
+  for (auto k = scratch.rest.rbegin(); k != scratch.rest.rend() && std::size_t(*k) >= tail; ++k)
+    kinematics_[*k] = kinematics_of(std::size_t(*k));
+  // The joints left to the scalar law are shared out evenly over the team: damage gathers in a
+  // band of the specimen, so one thread's blocks can hold most of them. (Each joint writes only
+  // its own state and entries, so any thread may take it.)
+  if (team > 1) {
+#pragma omp barrier
+  }
+  std::size_t total = 0;
+  for (std::size_t t = 0; t < team; ++t) total += scratch_[t].rest.size();
+  const std::size_t lo = total * me / team, hi = total * (me + 1) / team;
   long nt = 0, ns = 0;
-  for (const std::int32_t k : scratch.rest) {
-    if (joints.removed[k]) {
-      set_slot(k, 0.0, 0.0, 0.0, 0.0);
-      continue;
+  std::size_t seen = 0;
+  for (std::size_t t = 0; t < team && seen < hi; ++t) {
+    const std::vector<std::int32_t>& list = scratch_[t].rest;
+    const std::size_t from = lo > seen ? lo - seen : 0;
+    const std::size_t to = std::min(list.size(), hi - seen);
+    for (std::size_t r = from; r < to; ++r) {
+      const std::size_t k = std::size_t(list[r]);
+      if (joints.removed[k]) {
+        set_slot(k, 0.0, 0.0, 0.0, 0.0);
+        continue;
+      }
+      advance_joint<kLog>(k, kinematics_[k], nt, ns, scratch.cracks);
     }
-    const std::size_t j = std::size_t(k);
-    advance_joint<kLog>(j, j < tail ? kinematics_[j] : kinematics_of(j), nt, ns, scratch.cracks);
+    seen += list.size();
   }
   scratch.tensile_breaks = nt;
   scratch.shear_breaks = ns;
