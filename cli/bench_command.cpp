@@ -13,7 +13,6 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <regex>
 #include <sstream>
 
 #include "commands.hpp"
@@ -145,15 +144,26 @@ ChildRun run_child(const std::string& binary, const BenchArgs& a, int threads,
   char buf[4096];
   while (std::fgets(buf, sizeof buf, pipe)) out += buf;
   const int rc = pclose(pipe);
-  static const std::regex line(
-      R"(bench: threads (\d+)\s+([0-9.e+-]+) particle-steps/s.*steps to failure (\d+).*UCS ([0-9.e+-]+) MPa)");
-  std::smatch m;
-  if (rc != 0 || !std::regex_search(out, m, line) || std::stoi(m[1]) != threads)
+  // The line `bench` prints per thread count: "bench: threads T  RATE particle-steps/s ...
+  // steps to failure N ... UCS X MPa [status]".
+  ChildRun run;
+  int got_threads = 0;
+  const std::size_t at = out.find("bench: threads ");
+  const std::size_t steps_at = out.find("steps to failure ", at);
+  const std::size_t ucs_at = out.find(" UCS ", steps_at);
+  const std::size_t mpa_at = out.find(" MPa", ucs_at == std::string::npos ? 0 : ucs_at + 5);
+  const bool parsed =
+      at != std::string::npos && steps_at != std::string::npos && ucs_at != std::string::npos &&
+      mpa_at != std::string::npos &&
+      std::sscanf(out.c_str() + at, "bench: threads %d %lf", &got_threads, &run.rate) == 2 &&
+      std::sscanf(out.c_str() + steps_at, "steps to failure %ld", &run.steps) == 1;
+  if (rc != 0 || !parsed || got_threads != threads)
     throw OutputError(fmt::format(
         "bench --compare: `{}` exited {} without a bench line for {} thread(s); is it a rockcal "
         "binary with `bench --skip-baseline --repeat --csv-dir`?",
         cmd, rc, threads));
-  return {std::stod(m[2]), std::stol(m[3]), m[4]};
+  run.ucs = out.substr(ucs_at + 5, mpa_at - ucs_at - 5);
+  return run;
 }
 
 double median(std::vector<double> v) {

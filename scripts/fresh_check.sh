@@ -5,6 +5,9 @@
 # tests and N_TENSION direct-tension tests (defaults 10 and 30), two at a time; prints per property
 # the fresh mean, its standard error and 95 % interval, the relative error from the target and
 # whether it is within 3 % (UCS, TS) or 2 % (E, nu); writes fresh_check.json beside the report.
+# N_UCS and N_TENSION are the first round; where the scatter leaves the fresh mean's standard
+# error above MAX_SE (default 0.015, i.e. 1.5 % of the mean), a second round adds the specimens it
+# needs (at most MAX_UCS = 60 UCS and MAX_TENSION = 120 tension tests in all).
 # Each run's curve and specimen VTK go to CALIBRATION_DIR/fresh/files_<test>_<seed>/ (for
 # scripts/tension_sections.py: where the tension specimens broke).
 # Usage: scripts/fresh_check.sh ROCK.toml CALIBRATION_DIR [N_UCS] [N_TENSION] [FIRST_SEED]
@@ -31,12 +34,47 @@ with open(sys.argv[3], "w") as f:
     f.write(f"friction_angle_deg = {float(p['phi_b_deg'])!r}\nfriction = {float(p['friction'])!r}\n")
     f.write(f"element_count = {int(p['element_count'])}\n")
 PY
+# Runs "TEST SEED" lines from stdin, two at a time; a run whose result is already there is kept
+# (a stopped check resumes).
+run_lines() {
+  xargs -P "$jobs" -L 1 sh -c '[ -s "$1/$2_$3.json" ] && exit 0; "$0" run --scene "$1/scene.toml" --test "$2" --seed "$3" --threads 1 \
+      --no-db --no-progress --json --out "$1/files_$2_$3" > "$1/$2_$3.json" 2>/dev/null || true' \
+      "$rockcal" "$work"
+}
+# How many specimens of each test the fresh mean needs for a standard error of at most
+# max_se (default 1.5 %) of the mean, from the scatter of the runs so far, capped at MAX_UCS (60)
+# and MAX_TENSION (120): prints "UCS_COUNT TENSION_COUNT".
+needed() {
+  python3 - "$work" "${MAX_SE:-0.015}" "${MAX_UCS:-60}" "${MAX_TENSION:-120}" "$1" "$2" <<'PY'
+import glob, json, math, sys
+work, max_se, cap_u, cap_t, n_u, n_t = sys.argv[1], float(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), int(sys.argv[6])
+vals = {"ucs": [], "tension": []}
+for f in glob.glob(work + "/*_*.json"):
+    try: j = json.load(open(f))
+    except Exception: continue
+    for kind, key in (("ucs", "UCS_MPa"), ("tension", "TS_MPa")):
+        r = j.get(kind)
+        if r and r.get("status") in ("completed", "strain_limit") and key in r: vals[kind].append(r[key])
+def need(v, n, cap):
+    if len(v) < 3: return n
+    m = sum(v) / len(v); sd = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1))
+    return min(cap, max(n, math.ceil((sd / m / max_se) ** 2)))
+print(need(vals["ucs"], n_u, cap_u), need(vals["tension"], n_t, cap_t))
+PY
+}
 {
   for ((s = first; s < first + n_ucs; ++s)); do echo "ucs $s"; done
   for ((s = first; s < first + n_tension; ++s)); do echo "tension $s"; done
-} | xargs -P "$jobs" -L 1 sh -c '"$0" run --scene "$1/scene.toml" --test "$2" --seed "$3" --threads 1 \
-      --no-db --no-progress --json --out "$1/files_$2_$3" > "$1/$2_$3.json" 2>/dev/null || true' \
-      "$rockcal" "$work"
+} | run_lines
+# Sequentially: more specimens where the scatter leaves the standard error above max_se.
+read -r want_ucs want_tension < <(needed "$n_ucs" "$n_tension")
+if ((want_ucs > n_ucs || want_tension > n_tension)); then
+  echo "fresh check: the scatter asks for $want_ucs UCS and $want_tension tension specimens (standard error <= ${MAX_SE:-0.015} of the mean)" >&2
+  {
+    for ((s = first + n_ucs; s < first + want_ucs; ++s)); do echo "ucs $s"; done
+    for ((s = first + n_tension; s < first + want_tension; ++s)); do echo "tension $s"; done
+  } | run_lines
+fi
 python3 - "$rock" "$work" "$dir/fresh_check.json" <<'PY'
 import json, math, sys, tomllib, glob
 rock = tomllib.load(open(sys.argv[1], "rb"))

@@ -125,6 +125,8 @@ const Refusal kCases[] = {
   {"bench_repeat", "bench --repeat 0", "--repeat"},
   {"bench_scene_dev_zero", "bench --scene /dev/zero", "/dev/zero"},
   {"bench_csv_dir_file", "bench --csv-dir {in}", "--csv-dir", "x\n"},
+  {"bench_compare_missing", "bench --compare /nonexistent/rockcal", "--compare"},
+  {"bench_rounds_zero", "bench --compare /bin/true --rounds 0", "--rounds"},
   // jaeger
   {"jaeger_ucs_inf", "jaeger --ucs inf --out {out}", "--ucs"},
   {"jaeger_sigma3_nan", "jaeger --sigma3 nan --out {out}", "--sigma3"},
@@ -445,6 +447,24 @@ TEST(StoredRuns, AReusedRunStillWritesItsSpecimenVtk) {
   EXPECT_TRUE(fs::exists(dir / "second" / "tiny_ucs_specimen.vtk"));
   EXPECT_EQ(slurp(dir / "first" / "tiny_ucs_specimen.vtk"),
             slurp(dir / "second" / "tiny_ucs_specimen.vtk"));  // the same run, recomputed
+  fs::remove_all(dir);
+}
+
+TEST(Bench, CompareRunsBothBinariesAsPairsAndFindsTheSameResults) {
+  // The executable against itself at a tiny size: two rounds, 1 and 2 threads, both sides the
+  // same steps and UCS, and every figure of the report printed.
+  const fs::path dir = fs::temp_directory_path() / ("rockcal_compare_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string cmd = "cd " + dir.string() + " && " + ROCKCAL_EXE + " bench --compare " +
+                          ROCKCAL_EXE + " --wd 6 --rounds 2 --threads 2 --csv-dir csv > out.txt";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string out = slurp(dir / "out.txt");
+  EXPECT_NE(out.find("2 rounds of interleaved pairs"), std::string::npos) << out;
+  EXPECT_NE(out.find("ratio this/other, threads 1:"), std::string::npos) << out;
+  EXPECT_NE(out.find("ratio this/other, threads 2:"), std::string::npos) << out;
+  EXPECT_NE(out.find("this  2 threads over 1:"), std::string::npos) << out;
+  EXPECT_NE(out.find("every run gave the same steps to failure and UCS"), std::string::npos) << out;
   fs::remove_all(dir);
 }
 
