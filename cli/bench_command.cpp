@@ -195,6 +195,8 @@ int execute_compare(const BenchArgs& a) {
   std::vector<std::string> mismatches;
   const std::string names[2] = {"this", "other"};
   const std::string binaries[2] = {self, a.compare};
+  // Per thread count, the first run's steps and UCS: every later run, of either side, must match.
+  std::map<int, std::pair<long, std::string>> first;
   for (int r = 0; r < a.rounds; ++r) {
     // Alternate which side goes first, so a drift of the machine's speed favours neither.
     for (int o = 0; o < 2; ++o) {
@@ -206,7 +208,6 @@ int execute_compare(const BenchArgs& a) {
             "bench --compare: round {}/{} {} threads {}: {:.3g} "
             "particle-steps/s (steps {}, UCS {} MPa)\n",
             r + 1, a.rounds, names[side], counts[c], run.rate, run.steps, run.ucs);
-        static std::map<int, std::pair<long, std::string>> first;
         const auto [it, fresh] = first.emplace(counts[c], std::make_pair(run.steps, run.ucs));
         if (!fresh && (it->second.first != run.steps || it->second.second != run.ucs))
           mismatches.push_back(fmt::format("{} threads {}: steps {} UCS {} against steps {} UCS {}",

@@ -2,8 +2,6 @@
 
 #include <immintrin.h>
 
-#include <cmath>
-
 namespace rockcal::solver {
 namespace {
 
@@ -21,26 +19,6 @@ ROCKCAL_AVX2 inline __m256d damped(__m256d f, __m256d velocity, __m256d alpha,
                                    __m256d magnitude_mask, __m256d zero, __m256d one) {
   return _mm256_sub_pd(f, _mm256_mul_pd(_mm256_mul_pd(alpha, _mm256_and_pd(f, magnitude_mask)),
                                         sign_of(velocity, zero, one)));
-}
-
-// The scalar loop, for the particles that fill no block and to redo a maximum that met a NaN.
-inline double integrate_one(const ParticleStepView& v, std::size_t i) {
-  const double dt = v.timestep, alpha = v.local_damping;
-  if (!v.fixed[i]) {
-    const double fx = v.fx[i], fy = v.fy[i], m = v.moment[i];
-    const double vx = v.vx[i], vy = v.vy[i], w = v.spin[i];
-    const double dfx = fx - alpha * std::fabs(fx) * ((vx > 0) - (vx < 0));
-    const double dfy = fy - alpha * std::fabs(fy) * ((vy > 0) - (vy < 0));
-    const double dm = m - alpha * std::fabs(m) * ((w > 0) - (w < 0));
-    v.vx[i] = vx + dfx * v.inv_mass[i] * dt;
-    v.vy[i] = vy + dfy * v.inv_mass[i] * dt;
-    v.spin[i] = w + dm * v.inv_inertia[i] * dt;
-  }
-  v.x[i] += v.vx[i] * dt;
-  v.y[i] += v.vy[i] * dt;
-  v.rotation[i] += v.spin[i] * dt;
-  const double ddx = v.x[i] - v.x_at_build[i], ddy = v.y[i] - v.y_at_build[i];
-  return ddx * ddx + ddy * ddy;
 }
 
 }  // namespace
@@ -96,7 +74,7 @@ ROCKCAL_AVX2 double integrate_particles(const ParticleStepView& v, std::size_t b
   double max_sq = 0.0;
   for (double d : lanes) max_sq = max_sq > d ? max_sq : d;
   for (; i < end; ++i) {
-    const double d2 = integrate_one(v, i);
+    const double d2 = integrate_particle(v, i);
     max_sq = max_sq > d2 ? max_sq : d2;
   }
   if (_mm256_movemask_pd(unordered) != 0) {
@@ -104,8 +82,7 @@ ROCKCAL_AVX2 double integrate_particles(const ParticleStepView& v, std::size_t b
     // it is taken again in the scalar loop's order from the stored positions.
     max_sq = 0.0;
     for (std::size_t q = begin; q < end; ++q) {
-      const double ddx = v.x[q] - v.x_at_build[q], ddy = v.y[q] - v.y_at_build[q];
-      const double d2 = ddx * ddx + ddy * ddy;
+      const double d2 = displacement_sq(v, q);
       max_sq = max_sq > d2 ? max_sq : d2;
     }
   }

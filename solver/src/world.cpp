@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 #include "intact_joints.hpp"
 #include "integrate_particles.hpp"
@@ -73,6 +74,13 @@ void FlatJointSet::add(std::int32_t i, std::int32_t j, double r_i, double r_j,
 }
 
 namespace {
+
+// This thread's even share [begin, end) of `count` items, in team order (inside the step's
+// parallel region; the whole range for a team of one).
+std::pair<std::size_t, std::size_t> share_of_team(std::size_t count) {
+  const std::size_t team = std::size_t(omp_get_num_threads()), me = omp_get_thread_num();
+  return {count * me / team, count * (me + 1) / team};
+}
 
 // Moment about a particle centre of a force (fx, fy) applied at lever arm (ax, ay) from it:
 // the z component of a x F.
@@ -200,10 +208,9 @@ void World::flat_joints_by_block() {
   // scalar law takes the rest of this thread's joints, in order. Each thread owns whole blocks,
   // so it writes only its own joints' state and slots.
   ThreadScratch& scratch = scratch_[omp_get_thread_num()];
-  const std::size_t n = joints.size(), blocks = (n + 3) / 4;
-  const std::size_t team = std::size_t(omp_get_num_threads()), me = omp_get_thread_num();
-  const std::size_t begin = std::min(n, 4 * (blocks * me / team));
-  const std::size_t end = std::min(n, 4 * (blocks * (me + 1) / team));
+  const std::size_t n = joints.size();
+  const auto [first_block, last_block] = share_of_team((n + 3) / 4);
+  const std::size_t begin = std::min(n, 4 * first_block), end = std::min(n, 4 * last_block);
   const Particles& p = particles;
   const IntactJointsView view{p.x.data(),
                               p.y.data(),
@@ -234,15 +241,14 @@ void World::flat_joints_by_block() {
   const std::size_t tail = advance_intact_joints(view, begin, end, scratch.rest);
   for (auto k = scratch.rest.rbegin(); k != scratch.rest.rend() && std::size_t(*k) >= tail; ++k)
     kinematics_[*k] = kinematics_of(std::size_t(*k));
-  // The joints left to the scalar law are shared out evenly over the team: damage gathers in a
-  // band of the specimen, so one thread's blocks can hold most of them. (Each joint writes only
-  // its own state and entries, so any thread may take it.)
-  if (team > 1) {
+    // The joints left to the scalar law are shared out evenly over the team: damage gathers in a
+    // band of the specimen, so one thread's blocks can hold most of them. (Each joint writes only
+    // its own state and entries, so any thread may take it.)
 #pragma omp barrier
-  }
   std::size_t total = 0;
+  const std::size_t team = std::size_t(omp_get_num_threads());
   for (std::size_t t = 0; t < team; ++t) total += scratch_[t].rest.size();
-  const std::size_t lo = total * me / team, hi = total * (me + 1) / team;
+  const auto [lo, hi] = share_of_team(total);
   long nt = 0, ns = 0;
   std::size_t seen = 0;
   for (std::size_t t = 0; t < team && seen < hi; ++t) {
@@ -251,10 +257,6 @@ void World::flat_joints_by_block() {
     const std::size_t to = std::min(list.size(), hi - seen);
     for (std::size_t r = from; r < to; ++r) {
       const std::size_t k = std::size_t(list[r]);
-      if (joints.removed[k]) {
-        set_slot(k, 0.0, 0.0, 0.0, 0.0);
-        continue;
-      }
       advance_joint<kLog>(k, kinematics_[k], nt, ns, scratch.cracks);
     }
     seen += list.size();
@@ -353,8 +355,8 @@ void World::gather_and_integrate() {
   const std::int32_t* offset = incident_offset_.data();
   const Contribution* entries = contributions_.data();
   // Sum of a particle's entries in CSR order: the same order whatever the thread count.
-  const auto gather = [&](std::size_t i, double& fx, double& fy, double& m) {
-    fx = wall_fx_[i], fy = wall_fy_[i], m = 0.0;
+  const auto gather = [&](std::size_t i) {
+    double fx = wall_fx_[i], fy = wall_fy_[i], m = 0.0;
     for (std::int32_t e = offset[i]; e < offset[i + 1]; ++e) {
       fx += entries[e].fx;
       fy += entries[e].fy;
@@ -364,52 +366,35 @@ void World::gather_and_integrate() {
     p.fy[i] = fy;
     p.moment[i] = m;
   };
+  const ParticleStepView view{p.x.data(),
+                              p.y.data(),
+                              p.vx.data(),
+                              p.vy.data(),
+                              p.spin.data(),
+                              p.rotation.data(),
+                              p.fx.data(),
+                              p.fy.data(),
+                              p.moment.data(),
+                              p.inv_mass.data(),
+                              p.inv_inertia.data(),
+                              p.x_at_build.data(),
+                              p.y_at_build.data(),
+                              p.fixed.data(),
+                              dt,
+                              alpha};
   double max_sq = 0.0;
   if (kIntegrate && vector_kernel_) {
     // The gather, then the four-wide integration (integrate_particles.hpp) of this thread's
-    // particles: the same split of particles as the joints' blocks.
-    const std::size_t team = std::size_t(omp_get_num_threads()), me = omp_get_thread_num();
-    const std::size_t begin = n * me / team, end = n * (me + 1) / team;
-    double fx, fy, m;
-    for (std::size_t i = begin; i < end; ++i) gather(i, fx, fy, m);
-    const ParticleStepView view{p.x.data(),
-                                p.y.data(),
-                                p.vx.data(),
-                                p.vy.data(),
-                                p.spin.data(),
-                                p.rotation.data(),
-                                p.fx.data(),
-                                p.fy.data(),
-                                p.moment.data(),
-                                p.inv_mass.data(),
-                                p.inv_inertia.data(),
-                                p.x_at_build.data(),
-                                p.y_at_build.data(),
-                                p.fixed.data(),
-                                dt,
-                                alpha};
+    // particles.
+    const auto [begin, end] = share_of_team(n);
+    for (std::size_t i = begin; i < end; ++i) gather(i);
     max_sq = integrate_particles(view, begin, end);
   } else {
 #pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
-      double fx, fy, m;
-      gather(i, fx, fy, m);
+      gather(i);
       if constexpr (kIntegrate) {
-        if (!p.fixed[i]) {
-          // Local damping (Cundall 1987): F_d = -alpha |F| sign(v), per degree of freedom.
-          const double vx = p.vx[i], vy = p.vy[i], w = p.spin[i];
-          const double dfx = fx - alpha * std::fabs(fx) * ((vx > 0) - (vx < 0));
-          const double dfy = fy - alpha * std::fabs(fy) * ((vy > 0) - (vy < 0));
-          const double dm = m - alpha * std::fabs(m) * ((w > 0) - (w < 0));
-          p.vx[i] = vx + dfx * p.inv_mass[i] * dt;
-          p.vy[i] = vy + dfy * p.inv_mass[i] * dt;
-          p.spin[i] = w + dm * p.inv_inertia[i] * dt;
-        }
-        p.x[i] += p.vx[i] * dt;
-        p.y[i] += p.vy[i] * dt;
-        p.rotation[i] += p.spin[i] * dt;
-        const double ddx = p.x[i] - p.x_at_build[i], ddy = p.y[i] - p.y_at_build[i];
-        const double d2 = ddx * ddx + ddy * ddy;
+        const double d2 = integrate_particle(view, i);
         max_sq = max_sq > d2 ? max_sq : d2;
       }
     }

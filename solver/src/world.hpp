@@ -50,11 +50,9 @@ struct FlatJointSet {
   void set_strength(std::size_t k, double tensile_strength, double cohesion_strength) {
     tensile[k] = tensile_strength;
     cohesion[k] = cohesion_strength;
-    uniform_strength =
-        uniform_strength && tensile_strength == tensile[0] && cohesion_strength == cohesion[0];
-    if (k == 0)
-      for (std::size_t q = 1; q < size() && uniform_strength; ++q)
-        uniform_strength = tensile[q] == tensile[0] && cohesion[q] == cohesion[0];
+    uniform_strength = true;
+    for (std::size_t q = 1; q < size() && uniform_strength; ++q)
+      uniform_strength = tensile[q] == tensile[0] && cohesion[q] == cohesion[0];
   }
   void add(std::int32_t i, std::int32_t j, double r_i, double r_j, const FlatJointOptions& o,
            double initial_gap = 0.0, bool bonded = true);
