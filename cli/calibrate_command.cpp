@@ -344,7 +344,7 @@ void add_calibrate_command(CLI::App& app) {
                 "UCS's own tolerance (default: rock file's ucs_tolerance, else --tol)");
   c->add_option("--realisations", a->realisations,
                 "minimum UCS tests per batch (default: rock file, auto = one per core, >= 2; "
-                "tension tests: three times as many)")
+                "tension tests: five times as many)")
       ->check(integer_in(1, 100));
   c->add_option("--budget-runs", a->budget_runs, "lab-test runs allowed (default: rock file)")
       ->check(integer_in(2, 100000));

@@ -199,6 +199,7 @@ calibrate::Rock read_rock(const std::string& path) {
         "{}: structure.width_mm = {:g} and structure.height_mm = {:g} must each be in [1, 10000] "
         "mm (a lab specimen)",
         path, r.width_mm, r.height_mm));
+  r.first_seed = calibrate::rock_first_seed(r.name);
   read_table(root, path, "calibration",
              {{"tolerance", number(r.tolerance, "[]", 1e-4, 0.5)},
               {"ucs_tolerance", optional_number(r.ucs_tolerance, "[]", 1e-4, 0.5)},

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The fresh-specimen check of a calibration (docs/calibration.md): the calibration's final
 # micro-parameters run with `rockcal run`'s default settings on specimens it never ran (seeds from
-# FIRST_SEED, default 500001, far from the calibration's batches, which count up from 1), N_UCS UCS
+# FIRST_SEED, default 500000 + the rock's default first seed, i.e. 500001 + 1000 (FNV-1a(rock.name)
+# mod 400): far from the calibration's batches, which count up from at most 399001, and a packing
+# sample of the rock's own, since genesis ignores the micro-parameters), N_UCS UCS
 # tests and N_TENSION direct-tension tests (defaults 10 and 30), two at a time; prints per property
 # the fresh mean, its standard error and 95 % interval, the relative error from the target and
 # whether it is within 3 % (UCS, TS) or 2 % (E, nu); writes fresh_check.json beside the report.
@@ -12,7 +14,16 @@
 # scripts/tension_sections.py: where the tension specimens broke).
 # Usage: scripts/fresh_check.sh ROCK.toml CALIBRATION_DIR [N_UCS] [N_TENSION] [FIRST_SEED]
 set -euo pipefail
-rock=$1; dir=$2; n_ucs=${3:-10}; n_tension=${4:-30}; first=${5:-500001}
+rock=$1; dir=$2; n_ucs=${3:-10}; n_tension=${4:-30}
+# calibrate::rock_first_seed (calibrate/include/rockcal/calibrate/rock.hpp), moved by 500000.
+first=${5:-$(python3 - "$rock" <<'PY'
+import sys, tomllib
+h = 0xcbf29ce484222325
+for ch in tomllib.load(open(sys.argv[1], "rb"))["rock"]["name"].encode():
+    h = ((h ^ ch) * 0x100000001b3) % 2**64
+print(500001 + 1000 * (h % 400))
+PY
+)}
 rockcal=${ROCKCAL:-$(dirname "$0")/../build/rockcal}
 jobs=${JOBS:-2}
 work="$dir/fresh"

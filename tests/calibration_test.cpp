@@ -19,7 +19,7 @@ Rock tiny_rock() {
   Rock r;
   r.name = "synthetic";
   r.width_over_d = 8;
-  r.realisations = 2;  // minimum batch: 2 UCS + 6 tension tests
+  r.realisations = 2;  // minimum batch: 2 UCS + 10 tension tests
   r.tolerance = 0.03;
   r.budget_runs = 40;
   r.budget_minutes = 10;
@@ -104,8 +104,15 @@ TEST(Calibration, IntervalHoldsThePopulationMeanOfSpecimensItNeverRan) {
     const double t = as_array(rock.target)[k];
     EXPECT_GE(e.ci_low, t * (1 - rock.tolerance)) << kPropertyNames[k];
     EXPECT_LE(e.ci_high, t * (1 + rock.tolerance)) << kPropertyNames[k];
-    // The estimate pools every specimen of its test, and the interval is inside the tolerance.
-    EXPECT_EQ(e.specimens, k == 1 ? rep.tension_tests : rep.ucs_tests) << kPropertyNames[k];
+    // The estimate pools every specimen of its test from the batch it starts at (best_pool: the
+    // suffix of batches with the narrowest interval), and the interval is inside the tolerance.
+    int pooled = 0;
+    for (const auto& it : rep.history)
+      if (it.iteration >= e.first_batch) pooled += it.verification.properties[k].specimens;
+    EXPECT_EQ(e.specimens, pooled) << kPropertyNames[k];
+    EXPECT_GE(e.specimens, (k == 1 ? rep.tension_tests : rep.ucs_tests) -
+                               rep.history.front().verification.properties[k].specimens)
+        << kPropertyNames[k];
     EXPECT_TRUE(rep.population.pinned[k]) << kPropertyNames[k];
   }
   {
@@ -129,13 +136,13 @@ TEST(Calibration, ABudgetThatCannotPinAPropertyDownSaysSo) {
   Rock rock = tiny_rock();
   rock.tolerance = 0.5;
   rock.width_over_d = 10;
-  rock.budget_runs = 8;  // one batch: 2 UCS + 6 tension tests
+  rock.budget_runs = 12;  // one batch: 2 UCS + 10 tension tests
   rock.target = solver_mean(rock, {3.0, 30.0, 10.0, 40.0}, 7001, 6);
   CalibrationRequest req = tiny_request(rock);
   const CalibrationReport rep = calibrate_rock(req);
   EXPECT_EQ(rep.status, "not_pinned_down") << rep.message;
   EXPECT_EQ(rep.history.size(), 1u);
-  EXPECT_EQ(rep.runs, 8);
+  EXPECT_EQ(rep.runs, 12);
   EXPECT_TRUE(rep.population.within);
   EXPECT_FALSE(rep.population.pinned[0]);
   // The message names the property and the interval it reached.
@@ -165,9 +172,9 @@ TEST(Calibration, TheCorrectionLandsWhereTheDemIsTwiceAsSensitive) {
   }
   const auto next = corrected_targets(target, now, estimate, target, {0.02, 0.02, 0.02, 0.02});
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(next[k] / (0.99 * target[k]), 1.0, 3e-3) << k;
-  // A property within half the tolerance keeps the target its proposal was aimed at.
+  // A property within a quarter of the tolerance keeps the target its proposal was aimed at.
   std::array<PopulationEstimate, 4> settled = estimate;
-  settled[3].mean = target[3] * 1.008;
+  settled[3].mean = target[3] * 1.004;
   const std::array<double, 4> aimed{1, 2, 3, 4};
   EXPECT_DOUBLE_EQ(corrected_targets(target, now, settled, aimed, {0.02, 0.02, 0.02, 0.02})[3],
                    4.0);
@@ -208,6 +215,29 @@ TEST(Calibration, PooledEstimateAtOneProposalIsTheStudentTMean) {
   EXPECT_EQ(plan_batch(r, true, {0.02, 0.02, 0.02, 0.02}, {2, 6}).tension, 6);
 }
 
+TEST(Calibration, AnOffsetAboveAQuarterOfTheToleranceIsCorrectedOnceItHasAnInterval) {
+  // The pooled estimate is the best guess whether or not its interval still holds the target:
+  // +0.6 % with an interval of [-1.1, +2.3] % is corrected at a 2 % tolerance, +0.4 % is not, and
+  // without an interval (2 specimens) only an offset beyond the tolerance is.
+  PopulationReport r;
+  r.target = {100, 10, 50, 0.25};
+  const auto set = [&](double error, double low, double high) {
+    r.relative_error[1] = error;
+    r.estimate[1].ci_low = 10 * (1 + low);
+    r.estimate[1].ci_high = 10 * (1 + high);
+  };
+  set(0.006, -0.011, 0.023);
+  EXPECT_TRUE(needs_correction(r, 1, 0.02));
+  set(0.004, -0.013, 0.021);
+  EXPECT_FALSE(needs_correction(r, 1, 0.02));
+  set(0.015, NAN, NAN);
+  EXPECT_FALSE(needs_correction(r, 1, 0.02));
+  set(0.025, NAN, NAN);
+  EXPECT_TRUE(needs_correction(r, 1, 0.02));
+  set(-0.006, -0.023, 0.011);
+  EXPECT_TRUE(needs_correction(r, 1, 0.02));
+}
+
 TEST(Calibration, UnreachableTargetStopsBeforeAnyRun) {
   Rock rock = tiny_rock();
   rock.target = {200.0, 1.0, 30.0, 0.45};  // UCS/TS 200 and nu 0.45: beyond the relations
@@ -230,7 +260,7 @@ TEST(Calibration, ABudgetEndingOnACorrectionGivesTheCorrectedProposalUntested) {
   Rock rock = tiny_rock();
   const regress::MicroParameters truth{3.0, 30.0, 10.0, 40.0};
   rock.target = solver_mean(rock, truth, 7001, 12);
-  rock.budget_runs = 8;  // one batch
+  rock.budget_runs = 12;  // one batch
   CalibrationRequest req = tiny_request(rock);
   const CalibrationReport rep = calibrate_rock(req);
   ASSERT_EQ(rep.history.size(), 1u);

@@ -212,7 +212,7 @@ const Refusal kCases[] = {
   {"calibrate_rock_phi_b", "calibrate --rock {in} --out {out}", "fixed.phi_b_deg = 90", ROCK_HEAD ROCK_TARGETS "[fixed]\nphi_b_deg = 90.0\n"},
   {"calibrate_tol_nan", "calibrate --rock {in} --tol nan --out {out}", "--tol", kRock},
   {"calibrate_tol_empty", "calibrate --rock {in} --tol '' --db {db} --out {new}", "--tol: an empty value", kRock},
-  {"calibrate_budget_below_one_batch", "calibrate --rock {in} --realisations 2 --budget-runs 7 --db {db} --out {new}", "--budget-runs = 7 cannot hold one batch: a batch is at least 2 UCS + 6 tension tests", kRock},
+  {"calibrate_budget_below_one_batch", "calibrate --rock {in} --realisations 2 --budget-runs 11 --db {db} --out {new}", "--budget-runs = 11 cannot hold one batch: a batch is at least 2 UCS + 10 tension tests", kRock},
   {"calibrate_rock_budget_below_one_batch", "calibrate --rock {in} --db {db} --out {new}", "calibration.budget_runs = 5 cannot hold one batch", ROCK_HEAD ROCK_TARGETS "[calibration]\nrealisations = 2\nbudget_runs = 5\n"},
   {"calibrate_rock_name_empty", "calibrate --rock {in} --db {db} --out {new}", "rock.name is blank", "[rock]\nname = \"\"\n[target]\n" ROCK_TARGETS},
   {"calibrate_rock_name_blank", "calibrate --rock {in} --db {db} --out {new}", "rock.name is blank", "[rock]\nname = \"   \"\n[target]\n" ROCK_TARGETS},

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <set>
 #include <vector>
 
 #include "plot.hpp"
@@ -57,6 +58,26 @@ TEST(RegressFiles, ShippedRocksInvertToTable37) {
     EXPECT_NEAR(r.micro.t_MPa / row.t, 1.0, 0.005) << row.file;
     EXPECT_NEAR(r.micro.c_MPa / row.c, 1.0, 0.005) << row.file;
   }
+}
+
+TEST(RegressFiles, ARockWithoutFirstSeedStartsAtItsNamesSeed) {
+  // The shipped rocks of one w/d start their batches on different packings, clear of the fresh
+  // check's seeds (500001 on), and a first_seed in the file wins.
+  std::set<std::uint64_t> seen;
+  for (const char* file : {"sandstone", "transjurane_sandstone", "avro_granite", "coal"}) {
+    const calibrate::Rock rock = read_rock(kData + "/rocks/" + file + ".toml");
+    EXPECT_EQ(rock.first_seed, calibrate::rock_first_seed(rock.name)) << file;
+    EXPECT_GE(rock.first_seed, 1u);
+    EXPECT_LE(rock.first_seed, 399001u);
+    EXPECT_EQ((rock.first_seed - 1) % 1000, 0u);
+    seen.insert(rock.first_seed);
+  }
+  EXPECT_EQ(seen.size(), 4u);
+  const std::string rock =
+      "[rock]\nname = \"r\"\n[target]\nucs_MPa = 100\nts_MPa = 5\nE_GPa = "
+      "20\nnu = 0.2\n";
+  EXPECT_EQ(read_rock(write_temp(rock + "[calibration]\nfirst_seed = 17\n")).first_seed, 17u);
+  EXPECT_EQ(read_rock(write_temp(rock)).first_seed, calibrate::rock_first_seed("r"));
 }
 
 std::string error_of(const std::string& text, bool rock) {

@@ -204,7 +204,8 @@ std::array<double, 4> corrected_targets(const std::array<double, 4>& target,
   std::array<double, 4> next = aimed;
   for (int k = 0; k < 4; ++k) {
     const PopulationEstimate& e = estimate[k];
-    if (!(e.mean > 0.0) || std::fabs(e.mean / target[k] - 1) <= 0.5 * tolerance[k]) continue;
+    if (!(e.mean > 0.0) || std::fabs(e.mean / target[k] - 1) <= kSettledShare * tolerance[k])
+      continue;
     // A slope below 1 would lengthen the step (1 / b > 1); noise in a weakly determined slope
     // then makes the step overshoot (granite's nu: +2.4, +1.3, -2.3 % with b ~ 0.6), so a step
     // is lengthened by at most 1.25.
@@ -239,15 +240,14 @@ PropertyStats property_stats(double target, const std::vector<double>& values) {
 bool needs_correction(const PopulationReport& r, int k, double tolerance) {
   const double err = std::fabs(r.relative_error[k]);
   const PopulationEstimate& e = r.estimate[k];
-  // No interval yet (fewer than 3 specimens): nothing is significant.
-  const bool significant = std::isfinite(e.ci_low) && std::isfinite(e.ci_high) &&
-                           !(e.ci_low <= r.target[k] && r.target[k] <= e.ci_high);
-  return err > tolerance || (err > 0.5 * tolerance && significant);
+  // No interval yet (fewer than 3 specimens): only an offset beyond the tolerance is acted on.
+  const bool has_interval = std::isfinite(e.ci_low) && std::isfinite(e.ci_high);
+  return err > tolerance || (err > kSettledShare * tolerance && has_interval);
 }
 
 BatchPlan minimum_batch(const Rock& rock, int workers) {
   const int ucs = rock.realisations > 0 ? rock.realisations : std::max(2, workers);
-  return {ucs, 3 * ucs};
+  return {ucs, kTensionPerUcs * ucs};
 }
 
 BatchPlan plan_batch(const PopulationReport& now, bool correcting,

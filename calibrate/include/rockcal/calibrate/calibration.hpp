@@ -163,9 +163,13 @@ std::array<double, 4> corrected_targets(const std::array<double, 4>& target,
 PropertyStats property_stats(double target, const std::vector<double>& values);
 
 // Whether property k's proposal is corrected: its estimate is off by more than the tolerance, or
-// by more than half of it with the target outside its 95 % interval (a smaller, not significant
-// offset is left to more specimens: correcting on noise moves the proposal, and the specimens at
-// the old one then only count through the local model).
+// by more than a quarter of it (kSettledShare) once it has an interval (3 specimens). The pooled
+// estimate is the best guess of the population mean, significant or not: an offset left
+// standing because its interval still held the target is carried into every specimen the user
+// runs next (Avro granite ended at TS +1.43 % [-1.1, +4.0] % uncorrected, and fresh specimens
+// then measured +4.8 %). A small step costs little precision: the specimens of the old proposal
+// are carried by the local model over log(u_old / u_new) ~ the step.
+inline constexpr double kSettledShare = 0.25;
 bool needs_correction(const PopulationReport& r, int k, double tolerance);
 
 // How many UCS and tension tests the next batch runs: the minimum of the rock (realisations),
@@ -178,7 +182,13 @@ struct BatchPlan {
 BatchPlan plan_batch(const PopulationReport& now, bool correcting,
                      const std::array<double, 4>& tolerance, const BatchPlan& minimum);
 // The minimum batch of a rock: `realisations` UCS tests (auto: one per core, at least 2), and
-// three times as many tension tests (one costs about a sixth of a UCS test).
+// five times as many tension tests. A tension test costs a ninth to an eleventh of a UCS test at
+// w/d 45 (calibration batches on the four-wide kernels: 5.8 s against 55 s for sandstone, 7.6 s
+// against 84 s for Avro granite), so five per UCS test add about half a UCS test's time to a batch
+// and leave the TS estimate of a 10-minute calibration on ~50 specimens (standard error ~0.8 % at
+// a COV of 6 %), where three left it on 24-30: a user's next specimens then miss TS by their own
+// scatter, not by the calibration's.
+inline constexpr int kTensionPerUcs = 5;
 BatchPlan minimum_batch(const Rock& rock, int workers);
 
 CalibrationReport calibrate_rock(const CalibrationRequest& request);

@@ -44,12 +44,29 @@ struct Rock {
     };
     return ucs_tolerance ? pct(tolerance) + " (UCS " + pct(*ucs_tolerance) + ")" : pct(tolerance);
   }
-  // Minimum UCS tests per batch; 0 is `auto` (one per core, at least 2). Tension tests: three
+  // Minimum UCS tests per batch; 0 is `auto` (one per core, at least 2). Tension tests: five
   // times as many. More are added while an interval is wider than the tolerance.
   int realisations = 0;
-  std::uint64_t first_seed = 1;  // batches take seeds first_seed, first_seed + 1, ... once each
+  // Batches take seeds first_seed, first_seed + 1, ... once each. The rock file's default is
+  // rock_first_seed(name).
+  std::uint64_t first_seed = 1;
   int budget_runs = 30;
   double budget_minutes = 10.0;
 };
+
+// The default first seed of a rock: 1 + 1000 k with k = FNV-1a(name) mod 400, so in [1, 399001].
+// Genesis does not depend on the micro-parameters, so two rocks of one w/d calibrated from the
+// same seed run the same packings, and a packing sample that sits low or high (seeds 1-20 give
+// direct-tension strengths 1.3-1.6 % below the population at w/d 45) biases every calibration
+// the same way. Seeds from the name make the rocks' sampling errors independent; below 400 000
+// they stay clear of scripts/fresh_check.sh's fresh seeds (from 500 001).
+inline std::uint64_t rock_first_seed(const std::string& name) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char ch : name) {
+    h ^= ch;
+    h *= 0x100000001b3ull;
+  }
+  return 1 + 1000 * (h % 400);
+}
 
 }  // namespace rockcal::calibrate
