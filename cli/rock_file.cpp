@@ -204,6 +204,7 @@ calibrate::Rock read_rock(const std::string& path) {
              {{"tolerance", number(r.tolerance, "[]", 1e-4, 0.5)},
               {"ucs_tolerance", optional_number(r.ucs_tolerance, "[]", 1e-4, 0.5)},
               {"realisations", integer_or_auto(r.realisations, 1, 100)},
+              {"tension_per_ucs", integer(r.tension_per_ucs, 1, 50)},
               {"budget_runs", integer(r.budget_runs, 2, 100000)},
               {"budget_minutes", number(r.budget_minutes, "(]", 0, 1e5)},
               {"first_seed", seed(r.first_seed)}},

@@ -4,6 +4,7 @@ add_library(rockcal_solver
   src/options.cpp
   src/neighbor_list.cpp
   src/world.cpp
+  src/damaged_joints.cpp
   src/intact_joints.cpp
   src/integrate_particles.cpp
   src/genesis.cpp

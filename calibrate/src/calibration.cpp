@@ -247,7 +247,7 @@ bool needs_correction(const PopulationReport& r, int k, double tolerance) {
 
 BatchPlan minimum_batch(const Rock& rock, int workers) {
   const int ucs = rock.realisations > 0 ? rock.realisations : std::max(2, workers);
-  return {ucs, kTensionPerUcs * ucs};
+  return {ucs, rock.tension_per_ucs * ucs};
 }
 
 BatchPlan plan_batch(const PopulationReport& now, bool correcting,
@@ -320,8 +320,11 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
     study = "calibrate/" + rock.name + "/" + utc_stamp();
     if (cluster.coordinator()) {
       db::RunStore store(req.store_path);
-      nlohmann::json spec{
-          {"rock", rock.name}, {"tolerance", rock.tolerance}, {"realisations", rock.realisations}};
+      nlohmann::json spec{{"rock", rock.name},
+                          {"tolerance", rock.tolerance},
+                          {"realisations", rock.realisations},
+                          {"tension_per_ucs", rock.tension_per_ucs},
+                          {"first_seed", rock.first_seed}};
       // Two calibrations of one rock started in the same second get two studies, not one.
       study = store.create_new_study(study, spec.dump()).second;
     }

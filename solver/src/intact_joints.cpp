@@ -1,39 +1,18 @@
 #include "intact_joints.hpp"
 
-#include <immintrin.h>
-
 #include <algorithm>
 #include <atomic>
+
+#include "avx2_lanes.hpp"
 
 namespace rockcal::solver {
 namespace {
 
+using avx2::gather;
+using avx2::Lanes;
+using avx2::magnitude;
+
 std::atomic<bool> enabled{true};
-
-#define ROCKCAL_AVX2 __attribute__((target("avx2")))
-
-// The masked form with an all-ones mask: the plain _mm256_i32gather_pd leaves its source operand
-// undefined, which GCC 12 reports as maybe-uninitialized.
-ROCKCAL_AVX2 inline __m256d gather(const double* base, __m128i index) {
-  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
-  return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, index, all, 8);
-}
-
-// t < 0 ? -t : t, literally (the blend keeps the scalar code's result for -0.0 and NaN too).
-ROCKCAL_AVX2 inline __m256d magnitude(__m256d t, __m256d zero, __m256d sign) {
-  const __m256d negative = _mm256_cmp_pd(t, zero, _CMP_LT_OQ);
-  return _mm256_blendv_pd(t, _mm256_xor_pd(t, sign), negative);
-}
-
-// Four particle indices; load(a) is a[i0..i3] in one vector, from scalar loads (faster than a
-// hardware gather on the processors measured, docs/performance.md).
-struct Lanes {
-  std::int32_t i0, i1, i2, i3;
-  explicit Lanes(const std::int32_t* p) : i0(p[0]), i1(p[1]), i2(p[2]), i3(p[3]) {}
-};
-ROCKCAL_AVX2 inline __m256d gather(const double* a, const Lanes& l) {
-  return _mm256_set_pd(a[l.i3], a[l.i2], a[l.i1], a[l.i0]);
-}
 
 }  // namespace
 

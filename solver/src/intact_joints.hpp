@@ -21,6 +21,9 @@ struct IntactJointsView {
   bool uniform_strength;         // every joint has tensile[0] and cohesion[0]
   double *gap, *rotation, *tau;  // tau: element_count entries per joint
   const std::uint8_t* intact;
+  // For the damaged-joint kernel (damaged_joints.hpp): element states (element_count per
+  // joint, ElementState) and the removed flags.
+  const std::uint8_t *state, *removed;
   // Per joint, its two CSR entries (fx, fy, moment: 3 doubles each) in `entries`: the first
   // particle's gets (-fx, -fy, its moment), the second's (fx, fy, its moment).
   double* entries;
@@ -29,6 +32,7 @@ struct IntactJointsView {
   double* kinematics;
   double timestep;
   double tan_friction_angle;
+  double friction;  // mu of broken elements
   int element_count;
 };
 

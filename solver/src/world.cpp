@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "damaged_joints.hpp"
 #include "intact_joints.hpp"
 #include "integrate_particles.hpp"
 #include "neighbor_list.hpp"
@@ -230,12 +231,15 @@ void World::flat_joints_by_block() {
                               joints.rotation.data(),
                               joints.tau.data(),
                               joints.intact.data(),
+                              joints.state.data(),
+                              joints.removed.data(),
                               reinterpret_cast<double*>(contributions_.data()),
                               first_entry_.data(),
                               second_entry_.data(),
                               reinterpret_cast<double*>(kinematics_.data()),
                               timestep,
                               joints.tan_friction_angle,
+                              joints.friction,
                               joints.element_count};
   scratch.rest.clear();
   const std::size_t tail = advance_intact_joints(view, begin, end, scratch.rest);
@@ -249,18 +253,20 @@ void World::flat_joints_by_block() {
   const std::size_t team = std::size_t(omp_get_num_threads());
   for (std::size_t t = 0; t < team; ++t) total += scratch_[t].rest.size();
   const auto [lo, hi] = share_of_team(total);
+  // The damaged-joint kernel takes those whose elements stay as they are this step; the scalar
+  // law the others (intact ones that break, removed ones, breaks, deletions).
   long nt = 0, ns = 0;
   std::size_t seen = 0;
+  scratch.scalar.clear();
   for (std::size_t t = 0; t < team && seen < hi; ++t) {
     const std::vector<std::int32_t>& list = scratch_[t].rest;
     const std::size_t from = lo > seen ? lo - seen : 0;
     const std::size_t to = std::min(list.size(), hi - seen);
-    for (std::size_t r = from; r < to; ++r) {
-      const std::size_t k = std::size_t(list[r]);
-      advance_joint<kLog>(k, kinematics_[k], nt, ns, scratch.cracks);
-    }
+    if (to > from) advance_damaged_joints(view, list.data() + from, to - from, scratch.scalar);
     seen += list.size();
   }
+  for (const std::int32_t k : scratch.scalar)
+    advance_joint<kLog>(std::size_t(k), kinematics_[std::size_t(k)], nt, ns, scratch.cracks);
   scratch.tensile_breaks = nt;
   scratch.shear_breaks = ns;
 }

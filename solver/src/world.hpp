@@ -175,7 +175,9 @@ class World {
     long tensile_breaks = 0, shear_breaks = 0;
     double max_disp_sq = 0.0;
     std::vector<CrackEvent> cracks;
-    std::vector<std::int32_t> rest;  // joints the four-wide kernel left to the scalar law
+    std::vector<std::int32_t> rest;  // joints the intact kernel handed back
+    std::vector<std::int32_t>
+        scalar;  // of this thread's share of them, those left to the scalar law
   };
   std::vector<ThreadScratch> scratch_{1};
   bool needs_rebuild() const;

@@ -182,13 +182,7 @@ struct BatchPlan {
 BatchPlan plan_batch(const PopulationReport& now, bool correcting,
                      const std::array<double, 4>& tolerance, const BatchPlan& minimum);
 // The minimum batch of a rock: `realisations` UCS tests (auto: one per core, at least 2), and
-// five times as many tension tests. A tension test costs a ninth to an eleventh of a UCS test at
-// w/d 45 (calibration batches on the four-wide kernels: 5.8 s against 55 s for sandstone, 7.6 s
-// against 84 s for Avro granite), so five per UCS test add about half a UCS test's time to a batch
-// and leave the TS estimate of a 10-minute calibration on ~50 specimens (standard error ~0.8 % at
-// a COV of 6 %), where three left it on 24-30: a user's next specimens then miss TS by their own
-// scatter, not by the calibration's.
-inline constexpr int kTensionPerUcs = 5;
+// `tension_per_ucs` times as many tension tests (rock.hpp).
 BatchPlan minimum_batch(const Rock& rock, int workers);
 
 CalibrationReport calibrate_rock(const CalibrationRequest& request);

@@ -44,9 +44,16 @@ struct Rock {
     };
     return ucs_tolerance ? pct(tolerance) + " (UCS " + pct(*ucs_tolerance) + ")" : pct(tolerance);
   }
-  // Minimum UCS tests per batch; 0 is `auto` (one per core, at least 2). Tension tests: five
-  // times as many. More are added while an interval is wider than the tolerance.
+  // Minimum UCS tests per batch; 0 is `auto` (one per core, at least 2). Tension tests:
+  // tension_per_ucs times as many. More are added while an interval is wider than the tolerance.
   int realisations = 0;
+  // A tension test costs a ninth to an eleventh of a UCS test at w/d 45 (calibration batches on
+  // the four-wide kernels: 5.8 s against 55 s for sandstone, 7.6 s against 84 s for Avro granite),
+  // so five per UCS test add about half a UCS test's time to a batch and leave the TS estimate of
+  // a 10-minute calibration on ~50 specimens (standard error ~0.8 % at a COV of 6 %), where three
+  // left it on 24-30: a user's next specimens then miss TS by their own scatter, not by the
+  // calibration's.
+  int tension_per_ucs = 5;
   // Batches take seeds first_seed, first_seed + 1, ... once each. The rock file's default is
   // rock_first_seed(name).
   std::uint64_t first_seed = 1;
