@@ -72,6 +72,9 @@ TEST(Calibration, IntervalHoldsThePopulationMeanOfSpecimensItNeverRan) {
   Rock rock = tiny_rock();
   rock.tolerance = 0.1;
   rock.budget_runs = 400;
+  // The minutes must not bind: a batch shrunk to fit the time left (a loaded machine) would not
+  // be shrunk on the rerun below, whose runs are all reused.
+  rock.budget_minutes = 120;
   const regress::MicroParameters truth{3.0, 30.0, 10.0, 40.0};
   rock.target = solver_mean(rock, truth, 7001, 12);
   CalibrationRequest req = tiny_request(rock);
@@ -236,6 +239,32 @@ TEST(Calibration, AnOffsetAboveAQuarterOfTheToleranceIsCorrectedOnceItHasAnInter
   EXPECT_TRUE(needs_correction(r, 1, 0.02));
   set(-0.006, -0.023, 0.011);
   EXPECT_TRUE(needs_correction(r, 1, 0.02));
+}
+
+TEST(Calibration, ThePoolIsNotChosenByItsOwnLuckyScatter) {
+  // Six batches of 10 at one proposal (nothing carried) scattering 5 %, then a batch of 10 that
+  // scatters 0.5 % around +2 %: judged by its own scatter the last batch alone has the narrower
+  // interval, but at the pool's scatter 70 specimens beat 10, so every one is kept.
+  std::vector<Observation> obs;
+  for (int b = 1; b <= 6; ++b)
+    for (int i = 0; i < 10; ++i)
+      obs.push_back({10.0, 10.0 * (1.0 + 0.05 * ((i % 5) - 2) / 1.58), b});
+  for (int i = 0; i < 10; ++i)
+    obs.push_back({10.0, 10.2 * (1.0 + 0.005 * ((i % 5) - 2) / 1.58), 7});
+  const std::vector<Observation> last(obs.end() - 10, obs.end());
+  const PopulationEstimate alone = pooled_estimate(last, 10.0, 0.3);
+  const PopulationEstimate all = pooled_estimate(obs, 10.0, 0.3);
+  ASSERT_LT(alone.ci_high - alone.ci_low, all.ci_high - all.ci_low);  // the trap is set
+  const PopulationEstimate chosen = best_pool(obs, 10.0, 0.3);
+  EXPECT_EQ(chosen.specimens, 70);
+  EXPECT_EQ(chosen.first_batch, 1);
+  EXPECT_NEAR(chosen.mean, all.mean, 1e-12);
+  // Specimens carried from far proposals (x = log 2) with a loose slope are still dropped once
+  // enough ran near the current one.
+  std::vector<Observation> far;
+  for (int i = 0; i < 20; ++i) far.push_back({20.0, 10.0 * (1.0 + 0.05 * ((i % 5) - 2) / 1.58), 1});
+  for (int i = 0; i < 40; ++i) far.push_back({10.0, 10.0 * (1.0 + 0.05 * ((i % 5) - 2) / 1.58), 2});
+  EXPECT_EQ(best_pool(far, 10.0, 0.5).first_batch, 2);
 }
 
 TEST(Calibration, UnreachableTargetStopsBeforeAnyRun) {

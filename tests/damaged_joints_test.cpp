@@ -3,6 +3,8 @@
 // included) and shear stresses, every joint it takes gets the bits advance_interface and
 // World::advance_joint give, every joint it leaves is untouched, and it leaves exactly those the
 // scalar law must see (intact, removed, breaking, possibly deleted) plus the last count % 4.
+#include "damaged_joints.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -10,7 +12,6 @@
 #include <random>
 #include <vector>
 
-#include "damaged_joints.hpp"
 #include "flat_joint.hpp"
 
 namespace rockcal::solver {
@@ -25,12 +26,33 @@ struct Joints {
   double tan_phi = 0.7, friction = 0.77;
 
   IntactJointsView view(bool uniform) {
-    return IntactJointsView{nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
-                            ends.data(), ends.data(), half_length.data(), kn.data(), ks.data(),
-                            tensile.data(), cohesion.data(), uniform, gap.data(),
-                            rotation.data(), tau.data(), intact.data(), state.data(),
-                            removed.data(), entries.data(), first_entry.data(),
-                            second_entry.data(), kinematics.data(), 1e-7, tan_phi, friction,
+    return IntactJointsView{nullptr,
+                            nullptr,
+                            nullptr,
+                            nullptr,
+                            nullptr,
+                            nullptr,
+                            ends.data(),
+                            ends.data(),
+                            half_length.data(),
+                            kn.data(),
+                            ks.data(),
+                            tensile.data(),
+                            cohesion.data(),
+                            uniform,
+                            gap.data(),
+                            rotation.data(),
+                            tau.data(),
+                            intact.data(),
+                            state.data(),
+                            removed.data(),
+                            entries.data(),
+                            first_entry.data(),
+                            second_entry.data(),
+                            kinematics.data(),
+                            1e-7,
+                            tan_phi,
+                            friction,
                             ne};
   }
 };
@@ -69,9 +91,9 @@ Joints random_joints(std::size_t n, bool uniform, std::uint32_t seed) {
     j.first_entry.push_back(std::int32_t(2 * k));
     j.second_entry.push_back(std::int32_t(2 * k + 1));
     const double angle = 3.1 * u(rng);
-    const double kin[9] = {std::cos(angle), std::sin(angle), 1e-4 * u(rng), 1e-4 * u(rng),
-                           1e-4 * u(rng),   1e-4 * u(rng),   1e-8 * u(rng), 1e-8 * u(rng),
-                           1e-5 * u(rng)};
+    const double kin[9] = {std::cos(angle), std::sin(angle), 1e-4 * u(rng),
+                           1e-4 * u(rng),   1e-4 * u(rng),   1e-4 * u(rng),
+                           1e-8 * u(rng),   1e-8 * u(rng),   1e-5 * u(rng)};
     j.kinematics.insert(j.kinematics.end(), kin, kin + 9);
   }
   j.entries.assign(6 * n, -1.0);
@@ -108,8 +130,8 @@ TEST(DamagedJoints, TakenJointsGetTheScalarLawsBitsAndTheOthersAreLeftToIt) {
                                       before.tan_phi,
                                       before.friction,
                                       ne};
-      const InterfaceResultant res =
-          advance_interface(props, gap, rotation, tau.data(), state.data(), intact, q[6], q[7], q[8]);
+      const InterfaceResultant res = advance_interface(props, gap, rotation, tau.data(),
+                                                       state.data(), intact, q[6], q[7], q[8]);
       const bool must_be_scalar = before.intact[k] || before.removed[k] ||
                                   res.tensile_breaks + res.shear_breaks > 0 ||
                                   gap > 2.0 * props.half_length || r >= n - n % 4;

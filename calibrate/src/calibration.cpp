@@ -101,31 +101,6 @@ Verification run_batch_at(const CalibrationRequest& req, const regress::MicroPar
   return v;
 }
 
-// The estimate over the specimens of the last batches, from the suffix that gives the narrowest
-// interval: specimens carried from far proposals add the slope's uncertainty, and once enough
-// specimens ran near the current proposal they cost more precision than they bring.
-PopulationEstimate best_pool(const std::vector<Observation>& observations, double predicted,
-                             double slope_prior_sd) {
-  const auto width = [](const PopulationEstimate& e) {
-    const double w = e.ci_high - e.ci_low;
-    return std::isfinite(w) ? w : std::numeric_limits<double>::infinity();
-  };
-  PopulationEstimate best = pooled_estimate(observations, predicted, slope_prior_sd);
-  best.first_batch = observations.empty() ? 0 : observations.front().batch;
-  for (std::size_t i = 1; i < observations.size(); ++i) {
-    if (observations[i].batch == observations[i - 1].batch) continue;
-    const std::vector<Observation> suffix(observations.begin() + std::ptrdiff_t(i),
-                                          observations.end());
-    if (suffix.size() < std::size_t(kMinimumForInterval)) break;
-    PopulationEstimate e = pooled_estimate(suffix, predicted, slope_prior_sd);
-    if (width(e) < width(best)) {
-      best = e;
-      best.first_batch = observations[i].batch;
-    }
-  }
-  return best;
-}
-
 PopulationReport population_at(const std::array<std::vector<Observation>, 4>& observations,
                                const std::array<double, 4>& predicted,
                                const std::array<double, 4>& target,

@@ -104,6 +104,36 @@ PopulationEstimate pooled_estimate(const std::vector<Observation>& obs, double p
   return e;
 }
 
+PopulationEstimate best_pool(const std::vector<Observation>& observations, double predicted,
+                             double slope_prior_sd) {
+  PopulationEstimate best = pooled_estimate(observations, predicted, slope_prior_sd);
+  best.first_batch = observations.empty() ? 0 : observations.front().batch;
+  const double sd = best.sd;
+  // The standard error at the common scatter: sd^2 / n plus the suffix's own slope share.
+  const auto score = [&](const PopulationEstimate& e) {
+    if (!std::isfinite(e.standard_error) || e.specimens < 2)
+      return std::numeric_limits<double>::infinity();
+    const double n = double(e.specimens);
+    const double slope_share = std::max(0.0, e.standard_error * e.standard_error - e.sd * e.sd / n);
+    return std::sqrt(sd * sd / n + slope_share);
+  };
+  double best_score = score(best);
+  for (std::size_t i = 1; i < observations.size(); ++i) {
+    if (observations[i].batch == observations[i - 1].batch) continue;
+    const std::vector<Observation> suffix(observations.begin() + std::ptrdiff_t(i),
+                                          observations.end());
+    if (suffix.size() < std::size_t(kMinimumForInterval)) break;
+    PopulationEstimate e = pooled_estimate(suffix, predicted, slope_prior_sd);
+    const double s = score(e);
+    if (s < best_score) {
+      best = e;
+      best_score = s;
+      best.first_batch = observations[i].batch;
+    }
+  }
+  return best;
+}
+
 int specimens_needed(double cov, double half_width, int minimum) {
   if (!(half_width > 0.0) || !std::isfinite(cov)) return std::numeric_limits<int>::max();
   // n = (t_{n-1} cov / h)^2, solved by fixed point from the normal quantile up.

@@ -68,6 +68,16 @@ std::string relative_interval_text(double low, double high, double reference, in
 PopulationEstimate pooled_estimate(const std::vector<Observation>& observations,
                                    double predicted_now, double slope_prior_sd = kSlopePriorSd);
 
+// The estimate over the specimens of the last batches, from the suffix that gives the narrowest
+// interval: specimens carried from far proposals add the slope's uncertainty, and once enough
+// specimens ran near the current proposal they cost more precision than they bring. The suffixes
+// are compared at one scatter, the whole pool's: judged by its own sample scatter, a small
+// suffix that happened to scatter little would win and throw the rest away (coal: the last batch
+// of 10 tension specimens at +1.53 % was preferred to all 73, which put TS at -1.18 %).
+// observations in batch order; first_batch says where the chosen pool starts.
+PopulationEstimate best_pool(const std::vector<Observation>& observations, double predicted,
+                             double slope_prior_sd);
+
 // Two-sided 95 % Student t quantile for dof degrees of freedom (infinity below 1).
 double student_t95(int dof);
 
