@@ -20,10 +20,9 @@ ROCKCAL_AVX2 inline __m256d select(__m256d a, __m256d x, __m256d y) {
 // All ones in the lanes whose byte equals `value`.
 ROCKCAL_AVX2 inline __m256d lanes_equal(std::uint8_t b0, std::uint8_t b1, std::uint8_t b2,
                                         std::uint8_t b3, std::uint8_t value) {
-  return _mm256_castsi256_pd(_mm256_set_epi64x(-std::int64_t(b3 == value),
-                                               -std::int64_t(b2 == value),
-                                               -std::int64_t(b1 == value),
-                                               -std::int64_t(b0 == value)));
+  return _mm256_castsi256_pd(
+      _mm256_set_epi64x(-std::int64_t(b3 == value), -std::int64_t(b2 == value),
+                        -std::int64_t(b1 == value), -std::int64_t(b0 == value)));
 }
 
 // Field f of the four lanes' kinematics.
@@ -47,14 +46,13 @@ ROCKCAL_AVX2 int damaged_block(const IntactJointsView& v, const std::int32_t* jo
   const __m256d tan_phi = _mm256_set1_pd(v.tan_friction_angle);
   const __m256d minus_friction = _mm256_set1_pd(-v.friction);
   // World::JointKinematics of each lane: nx, ny, a1x, a1y, a2x, a2y, dUn, dUs, dtheta.
-  const double* q[4] = {v.kinematics + 9 * k[0], v.kinematics + 9 * k[1],
-                        v.kinematics + 9 * k[2], v.kinematics + 9 * k[3]};
+  const double* q[4] = {v.kinematics + 9 * k[0], v.kinematics + 9 * k[1], v.kinematics + 9 * k[2],
+                        v.kinematics + 9 * k[3]};
   const __m256d nx = field(q, 0), ny = field(q, 1), a1x = field(q, 2), a1y = field(q, 3);
   const __m256d a2x = field(q, 4), a2y = field(q, 5), dUn = field(q, 6), dUs = field(q, 7);
   const __m256d dtheta = field(q, 8);
   const __m256d hl = gather(v.half_length, j), kn = gather(v.kn, j), ks = gather(v.ks, j);
-  const __m256d tensile =
-      v.uniform_strength ? _mm256_set1_pd(v.tensile[0]) : gather(v.tensile, j);
+  const __m256d tensile = v.uniform_strength ? _mm256_set1_pd(v.tensile[0]) : gather(v.tensile, j);
   const __m256d cohesion =
       v.uniform_strength ? _mm256_set1_pd(v.cohesion[0]) : gather(v.cohesion, j);
   // advance_interface, not intact: the gap and rotation first, then element by element.
@@ -77,10 +75,9 @@ ROCKCAL_AVX2 int damaged_block(const IntactJointsView& v, const std::int32_t* jo
     const __m256d centroid = _mm256_add_pd(a, _mm256_mul_pd(half, length));
     const std::size_t s0 = k[0] * ne + e, s1 = k[1] * ne + e, s2 = k[2] * ne + e,
                       s3 = k[3] * ne + e;
-    const __m256d t = _mm256_sub_pd(_mm256_set_pd(v.tau[s3], v.tau[s2], v.tau[s1], v.tau[s0]),
-                                    shear_increment);
-    const __m256d bonded =
-        lanes_equal(v.state[s0], v.state[s1], v.state[s2], v.state[s3], kBonded);
+    const __m256d t =
+        _mm256_sub_pd(_mm256_set_pd(v.tau[s3], v.tau[s2], v.tau[s1], v.tau[s0]), shear_increment);
+    const __m256d bonded = lanes_equal(v.state[s0], v.state[s1], v.state[s2], v.state[s3], kBonded);
     // Bonded: the whole element loaded; it must not break (that lane goes to the scalar law).
     const __m256d sigma = _mm256_mul_pd(kn, _mm256_sub_pd(g, _mm256_mul_pd(th, centroid)));
     const __m256d fn_bonded = _mm256_mul_pd(sigma, length);
@@ -97,26 +94,21 @@ ROCKCAL_AVX2 int damaged_block(const IntactJointsView& v, const std::int32_t* jo
     broke = _mm256_or_pd(broke, _mm256_and_pd(bonded, breaks));
     // Broken: element_normal over the closed part [c, d] of [a, b], then the Coulomb cap.
     const __m256d b = _mm256_add_pd(a, length);
-    const __m256d c_positive =
-        select(_mm256_cmp_pd(a, zero_gap_xi, _CMP_GT_OQ), a, zero_gap_xi);
-    const __m256d d_negative =
-        select(_mm256_cmp_pd(b, zero_gap_xi, _CMP_LT_OQ), b, zero_gap_xi);
-    const __m256d c = select(th_zero, select(fully_open_if_level, b, a),
-                             select(th_positive, c_positive, a));
+    const __m256d c_positive = select(_mm256_cmp_pd(a, zero_gap_xi, _CMP_GT_OQ), a, zero_gap_xi);
+    const __m256d d_negative = select(_mm256_cmp_pd(b, zero_gap_xi, _CMP_LT_OQ), b, zero_gap_xi);
+    const __m256d c =
+        select(th_zero, select(fully_open_if_level, b, a), select(th_positive, c_positive, a));
     const __m256d d = select(_mm256_or_pd(th_zero, th_positive), b, d_negative);
     const __m256d open = _mm256_cmp_pd(c, d, _CMP_GE_OQ);
     const __m256d l1 = _mm256_sub_pd(d, c);
-    const __m256d l2 =
-        _mm256_mul_pd(half, _mm256_sub_pd(_mm256_mul_pd(d, d), _mm256_mul_pd(c, c)));
-    const __m256d l3 = _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(d, d), d),
-                                                   _mm256_mul_pd(_mm256_mul_pd(c, c), c)),
-                                     third);
+    const __m256d l2 = _mm256_mul_pd(half, _mm256_sub_pd(_mm256_mul_pd(d, d), _mm256_mul_pd(c, c)));
+    const __m256d l3 = _mm256_mul_pd(
+        _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(d, d), d), _mm256_mul_pd(_mm256_mul_pd(c, c), c)),
+        third);
     const __m256d fn_broken = select(
-        open, zero,
-        _mm256_mul_pd(kn, _mm256_sub_pd(_mm256_mul_pd(g, l1), _mm256_mul_pd(th, l2))));
+        open, zero, _mm256_mul_pd(kn, _mm256_sub_pd(_mm256_mul_pd(g, l1), _mm256_mul_pd(th, l2))));
     const __m256d m_broken = select(
-        open, zero,
-        _mm256_mul_pd(kn, _mm256_sub_pd(_mm256_mul_pd(g, l2), _mm256_mul_pd(th, l3))));
+        open, zero, _mm256_mul_pd(kn, _mm256_sub_pd(_mm256_mul_pd(g, l2), _mm256_mul_pd(th, l3))));
     const __m256d limit = _mm256_mul_pd(_mm256_mul_pd(minus_friction, fn_broken), inv_length);
     const __m256d capped =
         select(_mm256_cmp_pd(magnitude(t, zero, sign), limit, _CMP_GT_OQ),
@@ -131,7 +123,8 @@ ROCKCAL_AVX2 int damaged_block(const IntactJointsView& v, const std::int32_t* jo
   }
   // Lanes that stay on the list: no element broke, and the gap is within 2R (a larger one asks
   // the scalar law's deletion check).
-  const __m256d kept = _mm256_andnot_pd(broke, _mm256_cmp_pd(g, _mm256_mul_pd(two, hl), _CMP_LE_OQ));
+  const __m256d kept =
+      _mm256_andnot_pd(broke, _mm256_cmp_pd(g, _mm256_mul_pd(two, hl), _CMP_LE_OQ));
   const int taken = candidates & _mm256_movemask_pd(kept);
   if (taken == 0) return 0;
   // Force on piece 2 and the moments about each centre (World::advance_joint).
