@@ -127,36 +127,17 @@ ROCKCAL_AVX2 int damaged_block(const IntactJointsView& v, const std::int32_t* jo
       _mm256_andnot_pd(broke, _mm256_cmp_pd(g, _mm256_mul_pd(two, hl), _CMP_LE_OQ));
   const int taken = candidates & _mm256_movemask_pd(kept);
   if (taken == 0) return 0;
-  // Force on piece 2 and the moments about each centre (World::advance_joint).
-  const __m256d tx = _mm256_xor_pd(ny, sign), ty = nx;
-  const __m256d minus_fn = _mm256_xor_pd(normal_force, sign);
-  const __m256d fx = _mm256_add_pd(_mm256_mul_pd(minus_fn, nx), _mm256_mul_pd(shear_force, tx));
-  const __m256d fy = _mm256_add_pd(_mm256_mul_pd(minus_fn, ny), _mm256_mul_pd(shear_force, ty));
-  const __m256d m1 = _mm256_add_pd(_mm256_xor_pd(moment, sign),
-                                   _mm256_sub_pd(_mm256_mul_pd(a1x, _mm256_xor_pd(fy, sign)),
-                                                 _mm256_mul_pd(a1y, _mm256_xor_pd(fx, sign))));
-  const __m256d m2 =
-      _mm256_add_pd(moment, _mm256_sub_pd(_mm256_mul_pd(a2x, fy), _mm256_mul_pd(a2y, fx)));
-  alignas(32) double g_lane[4], th_lane[4], fx_lane[4], fy_lane[4], m1_lane[4], m2_lane[4];
+  avx2::SlotLanes slot;
+  avx2::slot_lanes(normal_force, shear_force, moment, nx, ny, a1x, a1y, a2x, a2y, slot);
+  alignas(32) double g_lane[4], th_lane[4];
   _mm256_store_pd(g_lane, g);
   _mm256_store_pd(th_lane, th);
-  _mm256_store_pd(fx_lane, fx);
-  _mm256_store_pd(fy_lane, fy);
-  _mm256_store_pd(m1_lane, m1);
-  _mm256_store_pd(m2_lane, m2);
   for (int l = 0; l < 4; ++l) {
     if (!(taken >> l & 1)) continue;
     v.gap[k[l]] = g_lane[l];
     v.rotation[k[l]] = th_lane[l];
     for (int e = 0; e < ne; ++e) v.tau[k[l] * ne + e] = tau_lane[e][l];
-    double* first = v.entries + 3 * std::size_t(v.first_entry[k[l]]);
-    double* second = v.entries + 3 * std::size_t(v.second_entry[k[l]]);
-    first[0] = -fx_lane[l];
-    first[1] = -fy_lane[l];
-    first[2] = m1_lane[l];
-    second[0] = fx_lane[l];
-    second[1] = fy_lane[l];
-    second[2] = m2_lane[l];
+    avx2::write_slot(v.entries, v.first_entry[k[l]], v.second_entry[k[l]], slot, l);
   }
   return taken;
 }

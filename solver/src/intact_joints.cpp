@@ -136,31 +136,12 @@ ROCKCAL_AVX2 inline void block_law(const IntactJointsView& v, std::size_t k,
       _mm256_mul_pd(
           _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(_mm256_xor_pd(kn, sign), th), area), hl), hl),
       third);
-  // Force on piece 2 and the moments about each centre (World::flat_joint_forces).
-  const __m256d tx = _mm256_xor_pd(q.ny, sign), ty = q.nx;
-  const __m256d minus_fn = _mm256_xor_pd(fn, sign);
-  const __m256d fx = _mm256_add_pd(_mm256_mul_pd(minus_fn, q.nx), _mm256_mul_pd(fs, tx));
-  const __m256d fy = _mm256_add_pd(_mm256_mul_pd(minus_fn, q.ny), _mm256_mul_pd(fs, ty));
-  const __m256d m1 = _mm256_add_pd(_mm256_xor_pd(moment, sign),
-                                   _mm256_sub_pd(_mm256_mul_pd(q.a1x, _mm256_xor_pd(fy, sign)),
-                                                 _mm256_mul_pd(q.a1y, _mm256_xor_pd(fx, sign))));
-  const __m256d m2 =
-      _mm256_add_pd(moment, _mm256_sub_pd(_mm256_mul_pd(q.a2x, fy), _mm256_mul_pd(q.a2y, fx)));
-  alignas(32) double t_lane[4], fx_lane[4], fy_lane[4], m1_lane[4], m2_lane[4];
+  avx2::SlotLanes slot;
+  avx2::slot_lanes(fn, fs, moment, q.nx, q.ny, q.a1x, q.a1y, q.a2x, q.a2y, slot);
+  alignas(32) double t_lane[4];
   _mm256_store_pd(t_lane, t);
-  _mm256_store_pd(fx_lane, fx);
-  _mm256_store_pd(fy_lane, fy);
-  _mm256_store_pd(m1_lane, m1);
-  _mm256_store_pd(m2_lane, m2);
   const auto write_entries = [&](int l) {
-    double* a = v.entries + 3 * std::size_t(v.first_entry[k + l]);
-    double* b = v.entries + 3 * std::size_t(v.second_entry[k + l]);
-    a[0] = -fx_lane[l];
-    a[1] = -fy_lane[l];
-    a[2] = m1_lane[l];
-    b[0] = fx_lane[l];
-    b[1] = fy_lane[l];
-    b[2] = m2_lane[l];
+    avx2::write_slot(v.entries, v.first_entry[k + l], v.second_entry[k + l], slot, l);
   };
   if (taken == 0xf) {
     _mm256_storeu_pd(v.gap + k, g);
