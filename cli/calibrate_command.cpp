@@ -134,7 +134,9 @@ int execute(const CalibrateArgs& a) {
           fmt::format("--wd = {} is outside the allowed range [2, 500]", *a.width_over_d));
     rock.width_over_d = *a.width_over_d;
   }
-  req.relations = a.coefficients.empty() ? default_relations() : read_relations(a.coefficients);
+  // --coefficients, else the rock file's calibration.coefficients, else the built-in relations.
+  const std::string coefficients = a.coefficients.empty() ? rock.coefficients : a.coefficients;
+  req.relations = coefficients.empty() ? default_relations() : read_relations(coefficients);
   req.base = a.scene.empty() ? Scene{} : read_scene(a.scene);
   {
     // The specimens the calibration will make must be valid before anything runs.
@@ -193,6 +195,9 @@ int execute(const CalibrateArgs& a) {
     if (it.prediction)
       std::cout << fmt::format("   batch {} its prediction",
                                it.check_agrees ? "agreed with" : "did NOT agree with");
+    if (const auto outside = regress::outside_design(req.relations, v.micro, req.rock.phi_b_deg);
+        !outside.empty())
+      std::cout << fmt::format("\n  (relations extrapolated: {})", fmt::join(outside, ", "));
     std::cout << fmt::format("\n  -> {}   ({} runs, {:.0f} s)\n", it.decision, it.cumulative_runs,
                              it.cumulative_wall_seconds);
     std::cout.flush();
@@ -313,6 +318,13 @@ int execute(const CalibrateArgs& a) {
             "E* = {:.4f} GPa  t = {:.4f} MPa  c = {:.4f} MPa)\n",
             r.k_star, r.E_star_GPa, r.t_MPa, r.c_MPa);
       }
+      const auto outside = regress::outside_design(req.relations, m, rock.phi_b_deg);
+      if (!outside.empty())
+        std::cout << fmt::format(
+            "  note: outside the box the relations were fitted on ({}): the local model carries "
+            "earlier specimens by extrapolated sensitivities, so trust the fresh check "
+            "(scripts/fresh_check.sh) over the interval, or use relations fitted around it\n",
+            fmt::join(outside, ", "));
     }
     std::cout << fmt::format("[{}] {} ({} runs, {:.0f} s)", rep.status, rep.message, rep.runs,
                              rep.wall_seconds);

@@ -3,6 +3,8 @@
 // read (--coefficients), with R^2, AAREP, standard errors and the data set's identity.
 #include <spdlog/fmt/fmt.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -97,6 +99,9 @@ void execute(const RegressArgs& given) {
                     {"tensile", "log_linear", "TS/t", {}, {}},
                     {"ucs", "thesis_ucs", "UCS/c", {}, {}}};
   int lab_values = 0, skipped = 0;
+  // The box the data span, written as [design] so that calibrate can say when it extrapolates.
+  std::array<std::array<double, 2>, 5> span;
+  span.fill({INFINITY, -INFINITY});
   for (const std::string& key : store.study_runs(study.id)) {
     const auto run = store.find(key);
     if (!run) continue;
@@ -109,6 +114,9 @@ void execute(const RegressArgs& given) {
     const double k = get("k_star"), E = get("E_star_GPa"), t = get("t_MPa"), c = get("c_MPa"),
                  phi = get("phi_b_deg") * std::numbers::pi / 180.0;
     ++lab_values;
+    const double point[5] = {k, E, t, c / t, get("phi_b_deg")};
+    for (int d = 0; d < 5; ++d)
+      span[d] = {std::min(span[d][0], point[d]), std::max(span[d][1], point[d])};
     if (run->kind == "ucs") {
       rel[0].data.x.push_back({k});
       rel[0].data.y.push_back(get("nu"));
@@ -190,6 +198,10 @@ void execute(const RegressArgs& given) {
     store.save_regression({0, r.model, "study " + a.study, r.fit.coefficients,
                            r.fit.standard_errors, r.fit.r2, r.fit.aarep, r.fit.observations});
   }
+  f << "\n[design]   # the box of micro-parameters the runs span (c/t: c over t); outside it "
+       "the relations extrapolate\n";
+  const char* const names[] = {"k_star", "E_star_GPa", "t_MPa", "c_over_t", "phi_b_deg"};
+  for (int d = 0; d < 5; ++d) f << names[d] << " = [" << span[d][0] << ", " << span[d][1] << "]\n";
   file.close();
   std::cout << "wrote " << a.out << " (use it with --coefficients) and "
             << (out.parent_path() / "regress_*.svg").string() << "\n";

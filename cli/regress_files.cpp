@@ -69,8 +69,31 @@ regress::Relation relation(const toml::table& root, const std::string& path,
   return r;
 }
 
+// [design]: the box the relations were fitted on, each key an array [low, high].
+regress::DesignBox design_box(const toml::table& root, const std::string& path) {
+  regress::DesignBox box;
+  const toml::table* t = root["design"].as_table();
+  if (!t) return box;
+  only_keys(*t, path, "design.", {"k_star", "E_star_GPa", "t_MPa", "c_over_t", "phi_b_deg"});
+  const std::pair<const char*, std::array<double, 2>*> fields[] = {{"k_star", &box.k_star},
+                                                                   {"E_star_GPa", &box.E_star_GPa},
+                                                                   {"t_MPa", &box.t_MPa},
+                                                                   {"c_over_t", &box.c_over_t},
+                                                                   {"phi_b_deg", &box.phi_b_deg}};
+  for (const auto& [name, range] : fields) {
+    const toml::array* a = (*t)[name].as_array();
+    const auto lo = a && a->size() == 2 ? (*a)[0].value<double>() : std::nullopt;
+    const auto hi = a && a->size() == 2 ? (*a)[1].value<double>() : std::nullopt;
+    if (!lo || !hi || !(*lo >= 0 && *lo <= *hi && std::isfinite(*hi)))
+      throw InputError(path + ": design." + name +
+                       " must be an array [low, high] of finite numbers with 0 <= low <= high");
+    *range = {*lo, *hi};
+  }
+  return box;
+}
+
 regress::Relations relations_from(const toml::table& root, const std::string& path) {
-  only_keys(root, path, "", {"source", "poisson", "modulus", "tensile", "ucs"});
+  only_keys(root, path, "", {"source", "poisson", "modulus", "tensile", "ucs", "design"});
   regress::Relations r;
   r.poisson = relation(root, path, "poisson");
   r.modulus = relation(root, path, "modulus");
@@ -79,6 +102,7 @@ regress::Relations relations_from(const toml::table& root, const std::string& pa
   if (const toml::node* source = root.get("source"); source && !source->is_string())
     throw InputError(path + ": source must be a string (where the coefficients come from)");
   r.source = root["source"].value_or(path);
+  r.design = design_box(root, path);
   return r;
 }
 

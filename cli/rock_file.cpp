@@ -4,6 +4,7 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <map>
 
@@ -207,8 +208,21 @@ calibrate::Rock read_rock(const std::string& path) {
               {"tension_per_ucs", integer(r.tension_per_ucs, 1, 50)},
               {"budget_runs", integer(r.budget_runs, 2, 100000)},
               {"budget_minutes", number(r.budget_minutes, "(]", 0, 1e5)},
-              {"first_seed", seed(r.first_seed)}},
+              {"first_seed", seed(r.first_seed)},
+              {"coefficients", text(r.coefficients)}},
              false);
+  if (!r.coefficients.empty()) {
+    // Relative to the rock file, so that a shipped rock names a shipped relations file.
+    std::filesystem::path file(r.coefficients);
+    if (file.is_relative()) file = std::filesystem::path(path).parent_path() / file;
+    if (!std::filesystem::is_regular_file(file))
+      throw InputError(fmt::format(
+          "{}: calibration.coefficients = \"{}\": no such file ({}); give a relations file "
+          "written by `rockcal regress`, relative to the rock file, or leave the key out for the "
+          "built-in relations",
+          path, r.coefficients, file.lexically_normal().string()));
+    r.coefficients = file.lexically_normal().string();
+  }
   return r;
 }
 

@@ -37,7 +37,37 @@ struct SweepArgs {
   int realisations = 0, jobs = 0, count = 85;
   std::uint64_t design_seed = 1;
   std::vector<double> w_over_d = {5, 10, 15, 20, 30, 45, 60};
+  std::vector<std::string> ranges;  // design: NAME=LOW:HIGH
 };
+
+// `--range k_star=1.2:8`: the design's box, each range checked against what the solver accepts.
+calibrate::DesignRanges design_ranges(const std::vector<std::string>& specs) {
+  calibrate::DesignRanges out;
+  for (const std::string& spec : specs) {
+    const auto eq = spec.find('='), colon = spec.find(':');
+    calibrate::DesignRange* r = eq == std::string::npos ? nullptr : out.find(spec.substr(0, eq));
+    if (!r || colon == std::string::npos || colon < eq)
+      throw InputError(fmt::format(
+          "--range {}: expected NAME=LOW:HIGH with NAME one of k_star, E_star_GPa, t_MPa, "
+          "c_over_t, phi_b_deg",
+          spec));
+    double low = NAN, high = NAN;
+    try {
+      std::size_t used = 0;
+      low = std::stod(spec.substr(eq + 1, colon - eq - 1), &used);
+      if (used != colon - eq - 1) low = NAN;
+      high = std::stod(spec.substr(colon + 1), &used);
+      if (used != spec.size() - colon - 1) high = NAN;
+    } catch (const std::exception&) {
+    }
+    if (!(low >= r->allowed_low && high <= r->allowed_high && low < high))
+      throw InputError(fmt::format("--range {}: {} needs {} <= LOW < HIGH <= {}", spec, r->name,
+                                   r->allowed_low, r->allowed_high));
+    r->low = low;
+    r->high = high;
+  }
+  return out;
+}
 
 const char* const kProps[] = {"UCS_MPa", "TS_MPa", "E_GPa", "nu"};
 
@@ -106,7 +136,7 @@ int execute(const SweepArgs& a) {
     points = calibrate::element_points(base);
     if (!realisations) realisations = 3;
   } else {
-    points = calibrate::design_points(base, a.count, a.design_seed);
+    points = calibrate::design_points(base, a.count, a.design_seed, design_ranges(a.ranges));
     if (!realisations) realisations = 1;
   }
   for (StudyPoint& p : points) {
@@ -124,7 +154,9 @@ int execute(const SweepArgs& a) {
   const int workers = a.jobs > 0 ? a.jobs : int(std::max(1u, std::thread::hardware_concurrency()));
   std::string name =
       fmt::format("sweep/{}/wd{:g}/R{}", a.kind, base.specimen.width_over_d, realisations);
-  if (a.kind == "design") name += fmt::format("/n{}/seed{}", a.count, a.design_seed);
+  if (a.kind == "design")
+    name +=
+        fmt::format("/n{}/seed{}", a.count, a.design_seed) + design_ranges(a.ranges).name_suffix();
   if (a.kind == "resolution") name += fmt::format("/wd{:g}", fmt::join(a.w_over_d, "-"));
   if (!a.scene.empty()) name += "/" + scene_label(a.scene);
   const std::vector<StudyRow> rows =
@@ -277,6 +309,9 @@ void add_sweep_command(CLI::App& app) {
           ->check(integer_in(2, 10000));
       c->add_option("--design-seed", a->design_seed, "seed of the Latin hypercube")
           ->check(integer_in(0, std::uint64_t(1) << 62));
+      c->add_option("--range", a->ranges,
+                    "the box, NAME=LOW:HIGH, repeatable (defaults: k_star=1.2:4, E_star_GPa=5:100, "
+                    "t_MPa=1:30, c_over_t=1:20, phi_b_deg=15:55)");
     }
     c->add_option("--jobs", a->jobs, "runs in parallel (default: one per core)")
         ->check(integer_in(0, 1024));

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -122,6 +123,14 @@ TEST(RegressFiles, BadFilesNameKeyAndRange) {
       "[ucs]\nmodel = \"thesis_ucs\"\ncoefficients = [1, 2, 3, 4, 5]\n";
   EXPECT_NE(error_of(bad_count, false).find("poisson.coefficients must be an array of 2"),
             std::string::npos);
+  const std::string good = "[poisson]\nmodel = \"log_linear\"\ncoefficients = [1, 2]\n" +
+                           bad_count.substr(bad_count.find("[modulus]"));
+  EXPECT_EQ(error_of(good, false), "");
+  EXPECT_NE(error_of(good + "[design]\nk_star = [4, 1.2]\n", false)
+                .find("design.k_star must be an array [low, high]"),
+            std::string::npos);
+  EXPECT_NE(error_of(good + "[design]\nk = [1, 2]\n", false).find("unknown key design.k"),
+            std::string::npos);
   EXPECT_NE(error_of("[poisson]\nmodel = \"cubic\"\n", false).find("unknown model"),
             std::string::npos);
   EXPECT_NE(error_of("[modulus]\nmodel = \"log_linear\"\ncoefficients = [1, 2]\n", false)
@@ -227,6 +236,47 @@ TEST(DefaultRelations, AreTheShippedFileBuiltIn) {
     EXPECT_NEAR(100 * relation->reported_aarep, t.aarep_percent, 1e-9) << table;
   }
   EXPECT_NE(built_in.source.find("rockcal regress"), std::string::npos);
+  // The box the design sampled, so that a calibration can say where it extrapolates.
+  EXPECT_EQ(built_in.design.k_star, (std::array<double, 2>{1.2, 4.0}));
+  EXPECT_EQ(built_in.design.c_over_t, (std::array<double, 2>{1.0, 20.0}));
+}
+
+TEST(DesignBox, NamesEachParameterOutsideAndNothingInside) {
+  regress::Relations r = default_relations();
+  // Coal's fourth-round proposal: k* 7.58 beyond the design's 1.2-4, c/t = 11.3 inside.
+  const regress::MicroParameters coal{7.5785, 21.554, 1.6122, 18.277};
+  const auto outside = regress::outside_design(r, coal, 35.0);
+  ASSERT_EQ(outside.size(), 1u);
+  EXPECT_EQ(outside[0], "k* = 7.579 (fitted on 1.2-4)");
+  // On the box's edges is inside; every parameter is checked, phi_b included.
+  EXPECT_TRUE(regress::outside_design(r, {4.0, 100.0, 1.0, 20.0}, 55.0).empty());
+  EXPECT_EQ(regress::outside_design(r, {1.0, 200.0, 0.5, 30.0}, 60.0).size(), 5u);
+  // The thesis' coefficients carry no box: nothing can be said, nothing is claimed.
+  EXPECT_TRUE(regress::outside_design(regress::paper_relations(), coal, 35.0).empty());
+}
+
+TEST(RegressFiles, ARockNamesItsRelationsFileRelativeToItself) {
+  const std::string dir = ::testing::TempDir() + "rock_relations/";
+  std::filesystem::create_directories(dir + "rocks");
+  std::filesystem::copy_file(kData + "/coefficients/rockcal_wd45.toml", dir + "wide.toml",
+                             std::filesystem::copy_options::overwrite_existing);
+  const std::string rock =
+      "[rock]\nname = \"r\"\n[target]\nucs_MPa = 100\nts_MPa = 5\nE_GPa = 20\nnu = 0.2\n"
+      "[calibration]\n";
+  std::ofstream(dir + "rocks/r.toml") << rock << "coefficients = \"../wide.toml\"\n";
+  const calibrate::Rock r = read_rock(dir + "rocks/r.toml");
+  EXPECT_TRUE(std::filesystem::equivalent(r.coefficients, dir + "wide.toml")) << r.coefficients;
+  EXPECT_EQ(read_relations(r.coefficients).ucs.coefficients, default_relations().ucs.coefficients);
+  std::ofstream(dir + "rocks/bad.toml") << rock << "coefficients = \"../none.toml\"\n";
+  try {
+    read_rock(dir + "rocks/bad.toml");
+    ADD_FAILURE() << "a missing relations file was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bad.toml: calibration.coefficients = \"../none.toml\": no such file"),
+              std::string::npos)
+        << what;
+  }
 }
 
 }  // namespace

@@ -613,6 +613,10 @@ std::string report_json(const CalibrationRequest& req, const CalibrationReport& 
   j["tolerance"] = rock.tolerance;
   for (int k = 0; k < 4; ++k) j["tolerances"][kPropertyNames[k]] = rock.tolerances()[k];
   j["relations"] = req.relations.source;
+  // Where the proposal leaves the box the relations were fitted on, their carrying of earlier
+  // specimens extrapolates: the fresh check (scripts/fresh_check.sh) is the judge there.
+  j["relations_extrapolate"] =
+      regress::outside_design(req.relations, rep.verification.micro, rock.phi_b_deg);
   j["envelope"] = {{"reachable", rep.envelope.reachable},
                    {"message", rep.envelope.message},
                    {"target_ucs_over_ts", rock.target.ucs_MPa / rock.target.ts_MPa},

@@ -1,5 +1,7 @@
 #include "rockcal/calibrate/studies.hpp"
 
+#include <spdlog/fmt/fmt.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -64,7 +66,26 @@ std::vector<StudyPoint> element_points(const Scene& base) {
   return points;
 }
 
-std::vector<StudyPoint> design_points(const Scene& base, int count, std::uint64_t design_seed) {
+DesignRange* DesignRanges::find(const std::string& name) {
+  for (DesignRange* r : {&k_star, &E_star_GPa, &t_MPa, &c_over_t, &phi_b_deg})
+    if (name == r->name) return r;
+  return nullptr;
+}
+
+std::string DesignRanges::name_suffix() const {
+  const DesignRanges defaults;
+  std::string out;
+  const DesignRange* mine[] = {&k_star, &E_star_GPa, &t_MPa, &c_over_t, &phi_b_deg};
+  const DesignRange* base[] = {&defaults.k_star, &defaults.E_star_GPa, &defaults.t_MPa,
+                               &defaults.c_over_t, &defaults.phi_b_deg};
+  for (int i = 0; i < 5; ++i)
+    if (mine[i]->low != base[i]->low || mine[i]->high != base[i]->high)
+      out += fmt::format("/{}{:g}-{:g}", mine[i]->name, mine[i]->low, mine[i]->high);
+  return out;
+}
+
+std::vector<StudyPoint> design_points(const Scene& base, int count, std::uint64_t design_seed,
+                                      const DesignRanges& ranges) {
   // Latin hypercube: each dimension cut into `count` strata, one point per stratum, strata
   // paired by independent random permutations; positions inside a stratum random.
   std::mt19937_64 rng(design_seed);
@@ -77,13 +98,14 @@ std::vector<StudyPoint> design_points(const Scene& base, int count, std::uint64_
     std::shuffle(strata.begin(), strata.end(), rng);
     for (int i = 0; i < count; ++i) u[d][i] = (strata[i] + unit(rng)) / count;
   }
-  auto lin = [](double q, double lo, double hi) { return lo + q * (hi - lo); };
-  auto log = [](double q, double lo, double hi) { return lo * std::pow(hi / lo, q); };
+  auto at = [](double q, const DesignRange& r) {
+    return r.log_scale ? r.low * std::pow(r.high / r.low, q) : r.low + q * (r.high - r.low);
+  };
   std::vector<StudyPoint> points;
   for (int i = 0; i < count; ++i) {
-    const double k = lin(u[0][i], 1.2, 4.0), E = log(u[1][i], 5.0, 100.0),
-                 t = log(u[2][i], 1.0, 30.0), ct = log(u[3][i], 1.0, 20.0),
-                 phi = lin(u[4][i], 15.0, 55.0);
+    const double k = at(u[0][i], ranges.k_star), E = at(u[1][i], ranges.E_star_GPa),
+                 t = at(u[2][i], ranges.t_MPa), ct = at(u[3][i], ranges.c_over_t),
+                 phi = at(u[4][i], ranges.phi_b_deg);
     StudyPoint p{
         {{"k_star", k}, {"E_star_GPa", E}, {"t_MPa", t}, {"c_MPa", ct * t}, {"phi_b_deg", phi}},
         base};

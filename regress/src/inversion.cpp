@@ -2,6 +2,7 @@
 #include "rockcal/regress/inversion.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <nlopt.hpp>
 #include <numbers>
@@ -73,6 +74,27 @@ MacroProperties predict(const Relations& r, const MicroParameters& m, double phi
   out.E_GPa = m.E_star_GPa * evaluate(r.modulus.model, r.modulus.coefficients, {m.k_star});
   out.ts_MPa = m.t_MPa * evaluate(r.tensile.model, r.tensile.coefficients, {m.k_star});
   out.ucs_MPa = m.c_MPa * ucs_over_c(r, m, phi_deg);
+  return out;
+}
+
+std::vector<std::string> outside_design(const Relations& r, const MicroParameters& m,
+                                        double phi_deg) {
+  std::vector<std::string> out;
+  const auto check = [&](const char* name, double v, const std::array<double, 2>& box) {
+    // A relative slack of 1e-9 so that a point on the edge is inside.
+    if (box[0] == box[0] && box[1] == box[1] &&
+        (v < box[0] * (1 - 1e-9) || v > box[1] * (1 + 1e-9))) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "%s = %.4g (fitted on %.4g-%.4g)", name, v, box[0], box[1]);
+      out.emplace_back(buf);
+    }
+  };
+  const DesignBox& d = r.design;
+  check("k*", m.k_star, d.k_star);
+  check("E*", m.E_star_GPa, d.E_star_GPa);
+  check("t", m.t_MPa, d.t_MPa);
+  check("c/t", m.c_MPa / m.t_MPa, d.c_over_t);
+  check("phi_b", phi_deg, d.phi_b_deg);
   return out;
 }
 

@@ -27,6 +27,9 @@ struct Rock {
   // Calibration: relative tolerance on the mean of each property, realisations per verification,
   // budget in lab-test runs (a UCS or a tension test on one specimen) and in wall minutes.
   double tolerance = 0.02;
+  // The relations file the calibration starts from and carries specimens with (calibration.
+  // coefficients, resolved against the rock file's folder); empty: the built-in ones.
+  std::string coefficients;
   // UCS scatters most between specimens (COV 9-16 % for granite-like c/t against 1-5 % for E and
   // nu), so an interval inside 2 % costs it ~100-250 specimens: a rock may allow UCS its own.
   std::optional<double> ucs_tolerance;

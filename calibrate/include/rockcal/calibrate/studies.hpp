@@ -40,9 +40,29 @@ std::vector<StudyPoint> sensitivity_points(const Scene& base);
 std::vector<StudyPoint> resolution_points(const Scene& base, const std::vector<double>& w_over_d);
 // The same scene with N_r = 1..6 (Table 3.2).
 std::vector<StudyPoint> element_points(const Scene& base);
-// A Latin hypercube of `count` points over k* [1.2, 4], E* [5, 100] GPa (log), t [1, 30] MPa
-// (log), c/t [1, 20] (log) and phi_b [15, 55] deg; deterministic for a design seed.
-std::vector<StudyPoint> design_points(const Scene& base, int count, std::uint64_t design_seed);
+// The box a design samples. The defaults span the thesis' rocks of low Poisson's ratio; a rock
+// with nu above ~0.27 needs k* beyond 4 (coal calibrates near 7.6), where relations fitted on
+// the default box extrapolate.
+struct DesignRange {
+  const char* name;  // the flag's name: k_star, E_star_GPa, t_MPa, c_over_t, phi_b_deg
+  double low, high;
+  bool log_scale;
+  double allowed_low, allowed_high;  // what the solver's scene validation accepts
+};
+struct DesignRanges {
+  DesignRange k_star{"k_star", 1.2, 4.0, false, 0.5, 20.0};
+  DesignRange E_star_GPa{"E_star_GPa", 5.0, 100.0, true, 0.5, 500.0};
+  DesignRange t_MPa{"t_MPa", 1.0, 30.0, true, 0.01, 1000.0};
+  DesignRange c_over_t{"c_over_t", 1.0, 20.0, true, 0.1, 100.0};
+  DesignRange phi_b_deg{"phi_b_deg", 15.0, 55.0, false, 0.0, 80.0};
+  DesignRange* find(const std::string& name);
+  // "/k_star1.2-8" for each range that differs from the default, for the study's name.
+  std::string name_suffix() const;
+};
+// A Latin hypercube of `count` points over the ranges (k* and phi_b linear, the others log);
+// deterministic for a design seed.
+std::vector<StudyPoint> design_points(const Scene& base, int count, std::uint64_t design_seed,
+                                      const DesignRanges& ranges = {});
 
 // Runs every point on seeds 1..realisations (UCS + direct tension), stored in `store_path` (empty:
 // no store) under the study `name`. Progress line unless quiet.

@@ -20,9 +20,21 @@ struct Relation {
 
 // nu = f(k*), E/E* = f(k*), TS/t = f(k*), UCS/c = f(k*, tan phi_b, E*/c, t/c); thesis units
 // inside the relations: E* in GPa, c and t in MPa.
+// The box of micro-parameters a set of relations was fitted on, {low, high} per parameter (NaN:
+// not known, as for the thesis' coefficients). Outside it the relations extrapolate: the linear
+// k* term of UCS/c, fitted on k* 1.2-4, took coal's calibration to k* 7.6 and carried its early
+// specimens with a k* sensitivity its own runs did not show (docs/calibration.md).
+struct DesignBox {
+  static constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+  std::array<double, 2> k_star{kUnknown, kUnknown}, E_star_GPa{kUnknown, kUnknown},
+      t_MPa{kUnknown, kUnknown}, c_over_t{kUnknown, kUnknown}, phi_b_deg{kUnknown, kUnknown};
+  bool known() const { return k_star[0] == k_star[0]; }
+};
+
 struct Relations {
   Relation poisson, modulus, tensile, ucs;
   std::string source;
+  DesignBox design;
 };
 
 // The thesis' paper coefficients (eq. 3.15, 3.17, 3.19, 3.20), as shipped in data/.
@@ -43,6 +55,11 @@ struct MicroBounds {
 
 MacroProperties predict(const Relations& r, const MicroParameters& micro,
                         double friction_angle_deg);
+
+// Each micro-parameter that lies outside the relations' design box, as "k* = 7.58 (fitted on
+// 1.2-4)"; empty inside the box or when the box is not known.
+std::vector<std::string> outside_design(const Relations& r, const MicroParameters& micro,
+                                        double friction_angle_deg);
 
 struct InversionResult {
   MicroParameters micro;
