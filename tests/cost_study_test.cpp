@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "rockcal/calibrate/run_cache.hpp"
@@ -70,6 +71,47 @@ TEST(CostStudy, DeviationsAreFromEachKnobsSlowestSettingAndTheBasePointRunsOnce)
   for (const CostRow& r : rows) {
     EXPECT_GT(r.cpu_seconds, 0.0) << r.knob;
     EXPECT_EQ(r.runs, 2 * r.realisations) << r.knob;
+  }
+}
+
+}  // namespace
+}  // namespace rockcal::calibrate
+
+namespace rockcal::calibrate {
+namespace {
+
+TEST(Design, ALatinHypercubeFillsTheBoxItIsGivenOnePointPerStratum) {
+  DesignRanges wide;
+  wide.k_star.low = 1.2;
+  wide.k_star.high = 8.0;
+  const int count = 40;
+  const std::vector<StudyPoint> points = design_points(sensitivity_base(), count, 7, wide);
+  ASSERT_EQ(points.size(), std::size_t(count));
+  // k* is linear over [1.2, 8]: each of the 40 strata holds exactly one point.
+  std::vector<int> strata(count, 0);
+  for (const StudyPoint& p : points) {
+    const double k = p.scene.flat_joint.stiffness_ratio;
+    ASSERT_GE(k, 1.2);
+    ASSERT_LT(k, 8.0);
+    ++strata[int((k - 1.2) / (8.0 - 1.2) * count)];
+    // The other sides are the defaults, c/t on its log scale.
+    const double ct = p.scene.flat_joint.cohesion / p.scene.flat_joint.tensile_strength;
+    EXPECT_GE(ct, 1.0 - 1e-12);
+    EXPECT_LE(ct, 20.0 + 1e-12);
+  }
+  EXPECT_EQ(std::count(strata.begin(), strata.end(), 1), count);
+  // The default box names nothing; a moved side is in the study's name.
+  EXPECT_EQ(DesignRanges{}.name_suffix(), "");
+  EXPECT_EQ(wide.name_suffix(), "/k_star1.2-8");
+  // The same seed and box give the same points; the default box is the one the shipped relations
+  // were fitted on (k* 1.2-4).
+  const std::vector<StudyPoint> again = design_points(sensitivity_base(), count, 7, wide);
+  for (int i = 0; i < count; ++i)
+    EXPECT_EQ(again[i].scene.flat_joint.stiffness_ratio,
+              points[i].scene.flat_joint.stiffness_ratio);
+  for (const StudyPoint& p : design_points(sensitivity_base(), count, 7)) {
+    EXPECT_GE(p.scene.flat_joint.stiffness_ratio, 1.2);
+    EXPECT_LT(p.scene.flat_joint.stiffness_ratio, 4.0);
   }
 }
 
