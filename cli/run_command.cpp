@@ -233,12 +233,19 @@ int execute(const RunArgs& a) {
   }
   if (a.json) {
     std::cout << report.dump(2) << "\n";
-  } else if (report["ucs"].contains("particles") || report["tension"].contains("particles")) {
-    const auto& any = report.contains("ucs") ? report["ucs"] : report["tension"];
-    std::cout << fmt::format(
-        "specimen: {:.0f} particles, {:.0f} flat joints, porosity {:.3f}, coordination {:.2f}\n",
-        any.value("particles", 0.0), any.value("flat_joints", 0.0), any.value("porosity", 0.0),
-        any.value("coordination_number", 0.0));
+  } else {
+    // A test that did not run has no entry (operator[] would make a null one, and then pick it).
+    const auto has_specimen = [&](const char* kind) {
+      return report.contains(kind) && report.at(kind).contains("particles");
+    };
+    if (has_specimen("ucs") || has_specimen("tension")) {
+      const auto& any = has_specimen("ucs") ? report.at("ucs") : report.at("tension");
+      std::cout << fmt::format(
+          "specimen: {:.0f} particles, {:.0f} flat joints, porosity {:.3f}, coordination "
+          "{:.2f}\n",
+          any.value("particles", 0.0), any.value("flat_joints", 0.0), any.value("porosity", 0.0),
+          any.value("coordination_number", 0.0));
+    }
   }
   write_output_file(a.out_dir + "/" + base + "_result.json", report.dump(2) + "\n");
   return rc;

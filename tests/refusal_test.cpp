@@ -450,6 +450,29 @@ TEST(StoredRuns, AReusedRunStillWritesItsSpecimenVtk) {
   fs::remove_all(dir);
 }
 
+TEST(StoredRuns, ATensionOnlyRunPrintsItsSpecimenAndWritesNoUcsEntry) {
+  // The text report's specimen line once picked an empty "ucs" entry that looking it up had
+  // made, and `run --test tension` on a scene with a [reference] ended in a JSON type error
+  // (exit 1) after its results were printed.
+  const fs::path dir =
+      fs::temp_directory_path() / ("rockcal_tension_only_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "tiny.toml") << "[specimen]\nwidth_over_d = 6.0\n[reference]\nsource = "
+                                      "\"a test\"\nts_MPa = 5.0\n";
+  const std::string cmd = "cd " + dir.string() + " && " + ROCKCAL_EXE +
+                          " run --scene tiny.toml --test tension --no-db --no-progress --out out "
+                          ">out.txt 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir / "out.txt");
+  const std::string text = slurp(dir / "out.txt");
+  EXPECT_NE(text.find("specimen: "), std::string::npos) << text;
+  EXPECT_NE(text.find("TS   reference"), std::string::npos) << text;
+  const std::string json = slurp(dir / "out" / "tiny_result.json");
+  EXPECT_NE(json.find("\"tension\""), std::string::npos) << json;
+  EXPECT_EQ(json.find("\"ucs\""), std::string::npos) << json;
+  fs::remove_all(dir);
+}
+
 TEST(Bench, CompareRunsBothBinariesAsPairsAndFindsTheSameResults) {
   // The executable against itself at a tiny size: two rounds, 1 and 2 threads, both sides the
   // same steps and UCS, and every figure of the report printed.
