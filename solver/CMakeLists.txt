@@ -6,6 +6,7 @@ add_library(rockcal_solver
   src/world.cpp
   src/damaged_joints.cpp
   src/intact_joints.cpp
+  src/linear_contacts.cpp
   src/integrate_particles.cpp
   src/genesis.cpp
   src/elastic_constants.cpp

@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "intact_joints.hpp"
@@ -102,6 +103,37 @@ TEST(Determinism, FourWideKernelGivesTheScalarLawsBits) {
       if (threads == 1) expected = hash(scalar);
       EXPECT_EQ(hash(wide), expected);
     }
+  }
+}
+
+TEST(Determinism, GenesisWithTheFourWideLinearContactsGivesTheScalarBits) {
+  // Genesis steps a packing of unbonded linear contacts only (linear_contacts.hpp takes them four
+  // at a time): the specimen, particle for particle and joint for joint, is the scalar loop's,
+  // on 1 and 2 threads.
+  if (!intact_joint_kernel_available()) GTEST_SKIP() << "no AVX2 on this processor";
+  SpecimenOptions so;
+  so.width_over_d = 10;
+  so.seed = 11;
+  const FlatJointOptions fj;
+  for (const int threads : {1, 2}) {
+    RunControl control;
+    control.threads = threads;
+    set_intact_joint_kernel_enabled(false);
+    const Specimen scalar = generate_specimen(so, fj, control);
+    set_intact_joint_kernel_enabled(true);
+    const Specimen wide = generate_specimen(so, fj, control);
+    ASSERT_GT(scalar.particles.size(), 50u);
+    ASSERT_EQ(wide.particles.size(), scalar.particles.size());
+    EXPECT_EQ(wide.report.steps, scalar.report.steps) << threads;
+    bool same = true;
+    for (std::size_t i = 0; i < scalar.particles.size(); ++i)
+      same &=
+          std::memcmp(&wide.particles.x[i], &scalar.particles.x[i], sizeof(double)) == 0 &&
+          std::memcmp(&wide.particles.y[i], &scalar.particles.y[i], sizeof(double)) == 0 &&
+          std::memcmp(&wide.particles.radius[i], &scalar.particles.radius[i], sizeof(double)) == 0;
+    EXPECT_TRUE(same) << "threads " << threads;
+    EXPECT_EQ(wide.bonds.first_index, scalar.bonds.first_index);
+    EXPECT_EQ(wide.bonds.second_index, scalar.bonds.second_index);
   }
 }
 

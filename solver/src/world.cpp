@@ -12,6 +12,7 @@
 #include "damaged_joints.hpp"
 #include "intact_joints.hpp"
 #include "integrate_particles.hpp"
+#include "linear_contacts.hpp"
 #include "neighbor_list.hpp"
 
 namespace rockcal::solver {
@@ -296,8 +297,7 @@ void World::linear_forces() {
   const Particles& p = particles;
   const double inv_ratio = 1.0 / linear.stiffness_ratio;
   const double mu = linear.friction;
-#pragma omp for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) {
+  const auto advance = [&](std::size_t k) {
     const std::size_t s = offset + k;
     const std::int32_t i = contacts.first[k], j = contacts.second[k];
     const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
@@ -307,7 +307,7 @@ void World::linear_forces() {
     if (dist2 >= reach * reach) {
       contacts.shear_force[k] = 0.0;  // separated: history ends
       set_slot(s, 0.0, 0.0, 0.0, 0.0);
-      continue;
+      return;
     }
     const double dist = std::sqrt(dist2);
     const double inv_dist = 1.0 / dist;
@@ -330,7 +330,33 @@ void World::linear_forces() {
     const double fx = fn * nx + fs * tx, fy = fn * ny + fs * ty;  // on piece 2
     set_slot(s, fx, fy, moment_of(cx - p.x[i], cy - p.y[i], -fx, -fy),
              moment_of(cx - p.x[j], cy - p.y[j], fx, fy));
+  };
+  if (vector_kernel_) {
+    // Four at a time (linear_contacts.hpp), the scalar law for this thread's last few; each
+    // contact writes only its own history and slots, so the split changes no bit.
+    const LinearContactsView view{p.x.data(),
+                                  p.y.data(),
+                                  p.vx.data(),
+                                  p.vy.data(),
+                                  p.spin.data(),
+                                  p.radius.data(),
+                                  contacts.first.data(),
+                                  contacts.second.data(),
+                                  contacts.shear_force.data(),
+                                  contacts.normal_stiffness.data(),
+                                  reinterpret_cast<double*>(contributions_.data()),
+                                  first_entry_.data() + offset,
+                                  second_entry_.data() + offset,
+                                  dt,
+                                  inv_ratio,
+                                  mu};
+    const auto [begin, end] = share_of_team(n);
+    for (std::size_t k = advance_linear_contacts(view, begin, end); k < end; ++k) advance(k);
+#pragma omp barrier
+    return;
   }
+#pragma omp for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) advance(k);
 }
 
 void World::wall_forces() {
