@@ -8,7 +8,7 @@
 # the fresh mean, its standard error and 95 % interval, the relative error from the target and
 # whether it is within 3 % (UCS, TS) or 2 % (E, nu); writes fresh_check.json beside the report.
 # N_UCS and N_TENSION are the first round; where the scatter leaves the fresh mean's standard
-# error above MAX_SE (default 0.015, i.e. 1.5 % of the mean), a second round adds the specimens it
+# error above MAX_SE (default 0.01, i.e. 1 % of the mean), a second round adds the specimens it
 # needs (at most MAX_UCS = 60 UCS and MAX_TENSION = 120 tension tests in all).
 # Each run's curve and specimen VTK go to CALIBRATION_DIR/fresh/files_<test>_<seed>/ (for
 # scripts/tension_sections.py: where the tension specimens broke).
@@ -56,7 +56,7 @@ run_lines() {
 # max_se (default 1.5 %) of the mean, from the scatter of the runs so far, capped at MAX_UCS (60)
 # and MAX_TENSION (120): prints "UCS_COUNT TENSION_COUNT".
 needed() {
-  python3 - "$work" "${MAX_SE:-0.015}" "${MAX_UCS:-60}" "${MAX_TENSION:-120}" "$1" "$2" <<'PY'
+  python3 - "$work" "${MAX_SE:-0.01}" "${MAX_UCS:-60}" "${MAX_TENSION:-120}" "$1" "$2" <<'PY'
 import glob, json, math, sys
 work, max_se, cap_u, cap_t, n_u, n_t = sys.argv[1], float(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), int(sys.argv[6])
 vals = {"ucs": [], "tension": []}
@@ -80,7 +80,7 @@ PY
 # Sequentially: more specimens where the scatter leaves the standard error above max_se.
 read -r want_ucs want_tension < <(needed "$n_ucs" "$n_tension")
 if ((want_ucs > n_ucs || want_tension > n_tension)); then
-  echo "fresh check: the scatter asks for $want_ucs UCS and $want_tension tension specimens (standard error <= ${MAX_SE:-0.015} of the mean)" >&2
+  echo "fresh check: the scatter asks for $want_ucs UCS and $want_tension tension specimens (standard error <= ${MAX_SE:-0.01} of the mean)" >&2
   {
     for ((s = first + n_ucs; s < first + want_ucs; ++s)); do echo "ucs $s"; done
     for ((s = first + n_tension; s < first + want_tension; ++s)); do echo "tension $s"; done
