@@ -44,12 +44,13 @@ target_compile_definitions(refusal_tests PRIVATE ROCKCAL_EXE="$<TARGET_FILE:rock
 gtest_discover_tests(refusal_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${ROCKCAL_TEST_ENVIRONMENT}")
 
 add_executable(calibrate_tests calibration_test.cpp cost_study_test.cpp specimen_cache_test.cpp)
-target_link_libraries(calibrate_tests PRIVATE rockcal_calibrate GTest::gtest_main)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(calibrate_tests PRIVATE rockcal_calibrate nlohmann_json::nlohmann_json
+                                              GTest::gtest_main)
 gtest_discover_tests(calibrate_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ENVIRONMENT "${ROCKCAL_TEST_ENVIRONMENT}")
 
 # Studies under mpirun with several ranks on this machine (needs Open MPI: scripts/setup.sh).
 if(ROCKCAL_HAVE_MPI)
-  find_package(nlohmann_json REQUIRED)
   add_executable(mpi_tests mpi_test.cpp)
   target_link_libraries(mpi_tests PRIVATE rockcal_db nlohmann_json::nlohmann_json GTest::gtest_main)
   add_dependencies(mpi_tests rockcal)

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "rockcal/calibrate/run_cache.hpp"
 #include "rockcal/db/run_store.hpp"
@@ -279,6 +280,9 @@ TEST(Calibration, UnreachableTargetStopsBeforeAnyRun) {
   EXPECT_TRUE(rep.history.empty());
   EXPECT_EQ(rep.runs, 0);
   EXPECT_FALSE(rep.message.empty());
+  // No proposal ran: nothing is said to extrapolate.
+  req.relations.design.k_star = {1.2, 1.3};
+  EXPECT_TRUE(nlohmann::json::parse(report_json(req, rep))["relations_extrapolate"].empty());
 }
 
 TEST(Calibration, ABudgetEndingOnACorrectionGivesTheCorrectedProposalUntested) {
@@ -291,9 +295,15 @@ TEST(Calibration, ABudgetEndingOnACorrectionGivesTheCorrectedProposalUntested) {
   rock.target = solver_mean(rock, truth, 7001, 12);
   rock.budget_runs = 12;  // one batch
   CalibrationRequest req = tiny_request(rock);
+  // A box its k* lies above (the paper relations carry none): the report lists it. The box
+  // decides no step, so the calibration is the one it would be without it.
+  req.relations.design.k_star = {1.2, 2.0};
   const CalibrationReport rep = calibrate_rock(req);
   ASSERT_EQ(rep.history.size(), 1u);
   ASSERT_TRUE(rep.untested_correction) << rep.history.front().decision;
+  const nlohmann::json report = nlohmann::json::parse(report_json(req, rep));
+  ASSERT_EQ(report["relations_extrapolate"].size(), 1u) << report["relations_extrapolate"];
+  EXPECT_EQ(report["relations_extrapolate"][0].get<std::string>().rfind("k* = ", 0), 0u);
   EXPECT_EQ(rep.status, "not_pinned_down") << rep.message;
   EXPECT_NE(rep.message.find("ran no batch"), std::string::npos) << rep.message;
   EXPECT_FALSE(rep.last_run_micro.c_MPa == rep.verification.micro.c_MPa &&

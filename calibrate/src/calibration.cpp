@@ -616,7 +616,9 @@ std::string report_json(const CalibrationRequest& req, const CalibrationReport& 
   // Where the proposal leaves the box the relations were fitted on, their carrying of earlier
   // specimens extrapolates: the fresh check (scripts/fresh_check.sh) is the judge there.
   j["relations_extrapolate"] =
-      regress::outside_design(req.relations, rep.verification.micro, rock.phi_b_deg);
+      rep.history.empty()
+          ? std::vector<std::string>{}
+          : regress::outside_design(req.relations, rep.verification.micro, rock.phi_b_deg);
   j["envelope"] = {{"reachable", rep.envelope.reachable},
                    {"message", rep.envelope.message},
                    {"target_ucs_over_ts", rock.target.ucs_MPa / rock.target.ts_MPa},
