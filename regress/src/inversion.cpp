@@ -82,7 +82,7 @@ std::vector<std::string> outside_design(const Relations& r, const MicroParameter
   std::vector<std::string> out;
   const auto check = [&](const char* name, double v, const std::array<double, 2>& box) {
     // A relative slack of 1e-9 so that a point on the edge is inside.
-    if (box[0] == box[0] && box[1] == box[1] &&
+    if (!std::isnan(box[0]) && !std::isnan(box[1]) &&
         (v < box[0] * (1 - 1e-9) || v > box[1] * (1 + 1e-9))) {
       char buf[96];
       std::snprintf(buf, sizeof buf, "%s = %.4g (fitted on %.4g-%.4g)", name, v, box[0], box[1]);

@@ -18,8 +18,6 @@ struct Relation {
   double reported_aarep = std::numeric_limits<double>::quiet_NaN();
 };
 
-// nu = f(k*), E/E* = f(k*), TS/t = f(k*), UCS/c = f(k*, tan phi_b, E*/c, t/c); thesis units
-// inside the relations: E* in GPa, c and t in MPa.
 // The box of micro-parameters a set of relations was fitted on, {low, high} per parameter (NaN:
 // not known, as for the thesis' coefficients). Outside it the relations extrapolate: the linear
 // k* term of UCS/c, fitted on k* 1.2-4, took coal's calibration to k* 7.6 and carried its early
@@ -28,9 +26,10 @@ struct DesignBox {
   static constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
   std::array<double, 2> k_star{kUnknown, kUnknown}, E_star_GPa{kUnknown, kUnknown},
       t_MPa{kUnknown, kUnknown}, c_over_t{kUnknown, kUnknown}, phi_b_deg{kUnknown, kUnknown};
-  bool known() const { return k_star[0] == k_star[0]; }
 };
 
+// nu = f(k*), E/E* = f(k*), TS/t = f(k*), UCS/c = f(k*, tan phi_b, E*/c, t/c); thesis units
+// inside the relations: E* in GPa, c and t in MPa.
 struct Relations {
   Relation poisson, modulus, tensile, ucs;
   std::string source;
