@@ -121,6 +121,7 @@ int execute(const SweepArgs& a) {
   for (double wd : a.w_over_d)
     if (!(wd >= 2 && wd <= 500))
       throw InputError(fmt::format("--w-over-d: {} is outside the allowed range [2, 500]", wd));
+  const calibrate::DesignRanges ranges = design_ranges(a.ranges);  // parsed once, refused first
   Scene base = a.scene.empty() ? calibrate::sensitivity_base() : read_scene(a.scene);
   // Default sizes: the thesis' w/d 45 costs ~40 s per UCS test; w/d 20 keeps a sweep in minutes.
   base.specimen.width_over_d = a.width_over_d.value_or(a.kind == "resolution" ? 45.0 : 20.0);
@@ -136,7 +137,7 @@ int execute(const SweepArgs& a) {
     points = calibrate::element_points(base);
     if (!realisations) realisations = 3;
   } else {
-    points = calibrate::design_points(base, a.count, a.design_seed, design_ranges(a.ranges));
+    points = calibrate::design_points(base, a.count, a.design_seed, ranges);
     if (!realisations) realisations = 1;
   }
   for (StudyPoint& p : points) {
@@ -155,8 +156,7 @@ int execute(const SweepArgs& a) {
   std::string name =
       fmt::format("sweep/{}/wd{:g}/R{}", a.kind, base.specimen.width_over_d, realisations);
   if (a.kind == "design")
-    name +=
-        fmt::format("/n{}/seed{}", a.count, a.design_seed) + design_ranges(a.ranges).name_suffix();
+    name += fmt::format("/n{}/seed{}", a.count, a.design_seed) + ranges.name_suffix();
   if (a.kind == "resolution") name += fmt::format("/wd{:g}", fmt::join(a.w_over_d, "-"));
   if (!a.scene.empty()) name += "/" + scene_label(a.scene);
   const std::vector<StudyRow> rows =
