@@ -45,30 +45,36 @@ std::string seed_range(const std::vector<std::uint64_t>& seeds) {
                                                       : fmt::format("{} seeds", seeds.size());
 }
 
+// "tension" or "Brazilian": the test of the TS target.
+std::string tensile_word(const calibrate::Properties& props) {
+  return props[1].test == solver::LabTestKind::kBrazilian ? "Brazilian" : "tension";
+}
+
 // The population estimate at the accepted proposal: target, estimate, COV of the specimens,
 // relative error, 95 % interval of the estimate, the specimens it rests on, pinned down or not.
-void print_population(const calibrate::CalibrationReport& rep) {
+void print_population(const calibrate::CalibrationReport& rep, const calibrate::Properties& props) {
   const auto& pop = rep.population;
   std::cout << fmt::format(
-      "population estimate at the {} proposal ({} UCS and {} tension tests, seeds {}, "
+      "population estimate at the {} proposal ({} UCS and {} {} tests, seeds {}, "
       "pooled over {} batch(es)):\n",
       rep.untested_correction ? "corrected (untested)" : "accepted", rep.ucs_tests,
-      rep.tension_tests, seed_range(rep.verification.seeds), rep.history.size());
+      rep.tension_tests, tensile_word(props), seed_range(rep.verification.seeds),
+      rep.history.size());
   std::cout << "  property      target    estimate     COV   rel. error   95 % interval         "
                "specimens  pinned\n";
   for (int k = 0; k < 4; ++k) {
     const auto& e = pop.estimate[k];
     std::cout << fmt::format(
         "  {:<4} {:>4}  {:>9.4g}  {:>10.4g}  {:5.1f} %   {:+7.2f} %   {:<20}  {:>9}  {}\n",
-        calibrate::kProperties[k].name, calibrate::kProperties[k].unit, pop.target[k], e.mean,
-        100 * e.cov(), 100 * pop.relative_error[k],
+        props[k].name, props[k].unit, pop.target[k], e.mean, 100 * e.cov(),
+        100 * pop.relative_error[k],
         calibrate::relative_interval_text(e.ci_low, e.ci_high, pop.target[k], e.specimens),
         e.specimens, pop.pinned[k] ? "yes" : "no");
   }
 }
 
 // The held-out check: the last batch's means against what the earlier specimens predicted.
-void print_held_out(const calibrate::CalibrationReport& rep) {
+void print_held_out(const calibrate::CalibrationReport& rep, const calibrate::Properties& props) {
   const auto& h = rep.held_out;
   if (!rep.held_out_prediction) {
     std::cout << "held-out check: none (the budget ended after the first batch)\n";
@@ -76,9 +82,9 @@ void print_held_out(const calibrate::CalibrationReport& rep) {
   }
   const auto& last = rep.history.back();
   std::cout << fmt::format(
-      "held-out check (batch {}: {} UCS and {} tension tests on fresh seeds {}, predicted before "
+      "held-out check (batch {}: {} UCS and {} {} tests on fresh seeds {}, predicted before "
       "they ran):\n",
-      last.iteration, h.ucs_tests, h.tension_tests, seed_range(h.seeds));
+      last.iteration, h.ucs_tests, h.tension_tests, tensile_word(props), seed_range(h.seeds));
   std::cout << "  property    predicted   95 % interval          batch mean   rel. error  agrees\n";
   for (int k = 0; k < 4; ++k) {
     const auto& p = rep.held_out_prediction->estimate[k];
@@ -87,9 +93,8 @@ void print_held_out(const calibrate::CalibrationReport& rep) {
                                      ? fmt::format("[{:.4g}, {:.4g}]", p.ci_low, p.ci_high)
                                      : fmt::format("none ({} specimens)", p.specimens);
     std::cout << fmt::format("  {:<4} {:>4}  {:>9.4g}  {:<20}  {:>10.4g}   {:+7.2f} %   {}\n",
-                             calibrate::kProperties[k].name, calibrate::kProperties[k].unit, p.mean,
-                             interval, b.mean, 100 * b.relative_error,
-                             last.agrees[k] ? "yes" : "NO");
+                             props[k].name, props[k].unit, p.mean, interval, b.mean,
+                             100 * b.relative_error, last.agrees[k] ? "yes" : "NO");
   }
 }
 
@@ -124,6 +129,14 @@ int execute(const CalibrateArgs& a) {
   // --coefficients, else the rock file's calibration.coefficients, else the built-in relations.
   const std::string coefficients = a.coefficients.empty() ? rock.coefficients : a.coefficients;
   req.relations = coefficients.empty() ? default_relations() : read_relations(coefficients);
+  if (rock.ts_test == solver::LabTestKind::kBrazilian && req.relations.brazilian.model.empty())
+    throw InputError(fmt::format(
+        "{}: target.ts_test = \"brazilian\" needs a BTS/t relation, and the relations {} have "
+        "none (no [brazilian] table); name a coefficients file that has one (calibration."
+        "coefficients or --coefficients), or fit one: rockcal sweep design --tests brazilian, "
+        "then rockcal regress",
+        a.rock, coefficients.empty() ? "built into rockcal" : "in " + coefficients));
+  const calibrate::Properties props = calibrate::calibrated_properties(rock.ts_test);
   req.base = a.scene.empty() ? Scene{} : read_scene(a.scene);
   {
     // The specimens the calibration will make must be valid before anything runs.
@@ -138,10 +151,11 @@ int execute(const CalibrateArgs& a) {
     const calibrate::BatchPlan first = calibrate::minimum_batch(rock, req.workers);
     if (rock.budget_runs < first.ucs + first.tension)
       throw InputError(fmt::format(
-          "{} = {} cannot hold one batch: a batch is at least {} UCS + {} tension tests ({} "
+          "{} = {} cannot hold one batch: a batch is at least {} UCS + {} {} tests ({} "
           "runs{}); raise the budget to at least {} or lower the realisations",
           a.budget_runs ? std::string("--budget-runs") : a.rock + ": calibration.budget_runs",
-          rock.budget_runs, first.ucs, first.tension, first.ucs + first.tension,
+          rock.budget_runs, first.ucs, first.tension, tensile_word(props),
+          first.ucs + first.tension,
           rock.realisations == 0 ? fmt::format(", realisations auto on {} workers", req.workers)
                                  : std::string(),
           first.ucs + first.tension));
@@ -167,16 +181,16 @@ int execute(const CalibrateArgs& a) {
     if (!talk) return;
     const auto& v = it.verification;
     std::cout << fmt::format(
-        "iteration {}: k* {:.4f}  E* {:.3f} GPa  t {:.3f} MPa  c {:.3f} MPa  {} UCS + {} tension "
+        "iteration {}: k* {:.4f}  E* {:.3f} GPa  t {:.3f} MPa  c {:.3f} MPa  {} UCS + {} {} "
         "(seeds {})\n",
         it.iteration, v.micro.k_star, v.micro.E_star_GPa, v.micro.t_MPa, v.micro.c_MPa, v.ucs_tests,
-        v.tension_tests, seed_range(v.seeds));
+        v.tension_tests, tensile_word(props), seed_range(v.seeds));
     std::cout << "  estimate:";
     for (int k = 0; k < 4; ++k) {
       const auto& e = it.estimate.estimate[k];
       const double t = it.estimate.target[k];
       std::cout << fmt::format(
-          "  {} {:+.2f} % {}", calibrate::kProperties[k].name, 100 * it.estimate.relative_error[k],
+          "  {} {:+.2f} % {}", props[k].name, 100 * it.estimate.relative_error[k],
           calibrate::relative_interval_text(e.ci_low, e.ci_high, t, e.specimens, 1));
     }
     if (it.prediction)
@@ -192,15 +206,15 @@ int execute(const CalibrateArgs& a) {
   if (talk)
     std::cout
         << fmt::format(
-               "{}: target UCS {:g} MPa, TS {:g} MPa, E {:g} GPa, nu {:g}; phi_b {:g} deg, w/d "
+               "{}: target UCS {:g} MPa, {} {:g} MPa, E {:g} GPa, nu {:g}; phi_b {:g} deg, w/d "
                "{:g}, "
                "batches of at least {}, tolerance {}, budget {} runs / {:g} min; relations: "
                "{}\n",
-               rock.name, rock.target.ucs_MPa, rock.target.ts_MPa, rock.target.E_GPa,
+               rock.name, rock.target.ucs_MPa, props[1].name, rock.target.ts_MPa, rock.target.E_GPa,
                rock.target.nu, rock.phi_b_deg, rock.width_over_d,
-               fmt::format("{} UCS + {} tension tests{}",
+               fmt::format("{} UCS + {} {} tests{}",
                            calibrate::minimum_batch(rock, req.workers).ucs,
-                           calibrate::minimum_batch(rock, req.workers).tension,
+                           calibrate::minimum_batch(rock, req.workers).tension, tensile_word(props),
                            rock.realisations == 0 ? " (auto)" : ""),
                rock.tolerance_text(), rock.budget_runs, rock.budget_minutes, req.relations.source)
         << std::flush;
@@ -286,13 +300,13 @@ int execute(const CalibrateArgs& a) {
       std::cout << "unreachable: " << rep.message << "\n";
       if (rep.envelope.reachable)
         std::cout << fmt::format(
-            "  nearest point of the relations: UCS {:.4g} MPa, TS {:.4g} MPa, E {:.4g} GPa, nu "
-            "{:.4g} (UCS/TS {:.3g})\n",
-            p.ucs_MPa, p.ts_MPa, p.E_GPa, p.nu, p.ucs_MPa / p.ts_MPa);
+            "  nearest point of the relations: UCS {:.4g} MPa, {} {:.4g} MPa, E {:.4g} GPa, nu "
+            "{:.4g} (UCS/{} {:.3g})\n",
+            p.ucs_MPa, props[1].name, p.ts_MPa, p.E_GPa, p.nu, props[1].name, p.ucs_MPa / p.ts_MPa);
       std::cout << "  no DEM run was made; --force runs it anyway\n";
     } else if (!rep.history.empty()) {
-      print_population(rep);
-      print_held_out(rep);
+      print_population(rep, props);
+      print_held_out(rep, props);
       const auto& m = rep.verification.micro;
       std::cout << fmt::format(
           "micro-parameters: k* = {:.4f}  E* = {:.4f} GPa  t = {:.4f} MPa  c = {:.4f} MPa  "

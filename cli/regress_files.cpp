@@ -93,12 +93,12 @@ regress::DesignBox design_box(const toml::table& root, const std::string& path) 
 }
 
 regress::Relations relations_from(const toml::table& root, const std::string& path) {
-  only_keys(root, path, "", {"source", "poisson", "modulus", "tensile", "ucs", "design"});
+  std::set<std::string> tables = {"source", "design"};
+  for (const regress::RelationInfo& info : regress::kRelationTables) tables.insert(info.table);
+  only_keys(root, path, "", tables);
   regress::Relations r;
-  r.poisson = relation(root, path, "poisson");
-  r.modulus = relation(root, path, "modulus");
-  r.tensile = relation(root, path, "tensile");
-  r.ucs = relation(root, path, "ucs");
+  for (const regress::RelationInfo& info : regress::kRelationTables)
+    if (info.required || root.get(info.table)) r.*info.member = relation(root, path, info.table);
   if (const toml::node* source = root.get("source"); source && !source->is_string())
     throw InputError(path + ": source must be a string (where the coefficients come from)");
   r.source = root["source"].value_or(path);

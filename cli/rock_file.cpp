@@ -170,11 +170,12 @@ calibrate::Rock read_rock(const std::string& path) {
               {"cohesion_MPa", optional_number(r.cohesion_MPa, "(]", 0, 1e4)},
               {"friction_angle_deg", optional_number(r.friction_angle_deg, "[)", 0, 90)}},
              true);
-  if (ts_test != "direct_tension")
-    throw InputError(
-        path + ": target.ts_test = \"" + ts_test +
-        "\": rockcal's numerical tensile test is direct tension, so the target must "
-        "be a direct-tension TS (\"direct_tension\"); convert a Brazilian value first");
+  if (ts_test == "brazilian")
+    r.ts_test = solver::LabTestKind::kBrazilian;
+  else if (ts_test != "direct_tension")
+    throw InputError(path + ": target.ts_test = \"" + ts_test +
+                     "\" is not a tensile test (allowed: \"direct_tension\", the default, or "
+                     "\"brazilian\" for a BTS)");
   if (t.ts_MPa >= t.ucs_MPa)
     throw InputError(path + ": target.ts_MPa must be below target.ucs_MPa");
   read_table(root, path, "fixed",

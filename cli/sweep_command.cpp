@@ -20,6 +20,7 @@
 #include "rockcal/calibrate/cluster.hpp"
 #include "rockcal/calibrate/run_cache.hpp"
 #include "rockcal/calibrate/studies.hpp"
+#include "rockcal/solver/lab_tests.hpp"
 #include "scene_file.hpp"
 #include "study_lookup.hpp"
 
@@ -36,7 +37,27 @@ struct SweepArgs : BatchFlags {
   std::uint64_t design_seed = 1;
   std::vector<double> w_over_d = {5, 10, 15, 20, 30, 45, 60};
   std::vector<std::string> ranges;  // design: NAME=LOW:HIGH
+  std::vector<std::string> tests;   // lab tests per realisation; empty: UCS and direct tension
 };
+
+// --tests ucs,tension,brazilian: each a lab test that measures a property (not biaxial, whose
+// sigma_1 belongs to a confinement: `rockcal confined`), each once.
+calibrate::BatchTests study_tests(const std::vector<std::string>& names) {
+  if (names.empty()) return calibrate::property_tests();
+  calibrate::BatchTests tests;
+  for (const std::string& name : names) {
+    const solver::LabTestInfo* t = solver::find_lab_test(name);
+    if (!t || t->kind == solver::LabTestKind::kBiaxial)
+      throw InputError(fmt::format(
+          "--tests: unknown test \"{}\" (allowed: ucs, tension, brazilian; a biaxial test "
+          "belongs to a confinement, see rockcal confined)",
+          name));
+    if (std::find(tests.begin(), tests.end(), t->kind) != tests.end())
+      throw InputError(fmt::format("--tests: \"{}\" is named twice", name));
+    tests.push_back(t->kind);
+  }
+  return tests;
+}
 
 // `--range k_star=1.2:8`: the design's box, each range checked against what the solver accepts.
 calibrate::DesignRanges design_ranges(const std::vector<std::string>& specs) {
@@ -69,10 +90,6 @@ calibrate::DesignRanges design_ranges(const std::vector<std::string>& specs) {
 
 const char* const kProps[] = {"UCS_MPa", "TS_MPa", "E_GPa", "nu"};
 
-std::optional<double> prop(const StudyRow& r, int k) {
-  return k == 0 ? r.ucs_MPa : k == 1 ? r.ts_MPa : k == 2 ? r.E_GPa : r.nu;
-}
-
 struct Summary {
   double mean = NAN, cov = NAN;
   int n = 0;
@@ -88,7 +105,7 @@ std::vector<std::array<Summary, 4>> per_point(const std::vector<StudyPoint>& poi
   std::vector<std::array<std::vector<double>, 4>> values(points.size());
   for (const StudyRow& r : rows)
     for (int k = 0; k < 4; ++k)
-      if (auto v = prop(r, k)) values[r.point][k].push_back(*v);
+      if (auto v = r.values[k]) values[r.point][k].push_back(*v);
   std::vector<std::array<Summary, 4>> out(points.size());
   for (std::size_t i = 0; i < points.size(); ++i)
     for (int k = 0; k < 4; ++k) out[i][k] = summarise(values[i][k]);
@@ -96,17 +113,31 @@ std::vector<std::array<Summary, 4>> per_point(const std::vector<StudyPoint>& poi
 }
 
 void write_rows(const std::string& path, const std::vector<StudyPoint>& points,
-                const std::vector<StudyRow>& rows) {
+                const std::vector<StudyRow>& rows, const calibrate::BatchTests& tests) {
   OutputFile csv(path);
   csv.precision(10);
+  const bool discs =
+      std::find(tests.begin(), tests.end(), solver::LabTestKind::kBrazilian) != tests.end();
   for (const auto& [name, _] : points.front().parameters) csv << name << ',';
-  csv << "seed,ucs_status,tension_status,UCS_MPa,TS_MPa,E_GPa,nu\n";
+  csv << "seed";
+  for (solver::LabTestKind t : tests) csv << ',' << solver::lab_test(t).name << "_status";
+  csv << ",UCS_MPa,TS_MPa,E_GPa,nu" << (discs ? ",BTS_MPa" : "") << "\n";
   for (const StudyRow& r : rows) {
     for (const auto& [_, v] : points[r.point].parameters) csv << v << ',';
-    csv << r.seed << ',' << r.ucs_status << ',' << r.tension_status;
-    for (int k = 0; k < 4; ++k) {
+    csv << r.seed;
+    for (solver::LabTestKind t : tests) {
       csv << ',';
-      if (auto v = prop(r, k)) csv << *v;  // empty cell: not a lab value (see the status)
+      for (const auto& [kind, status] : r.statuses)
+        if (kind == t) csv << status;
+    }
+    // An empty cell: not a lab value (see the status), or a disc that did not split centrally.
+    for (const std::optional<double>& v : r.values) {
+      csv << ',';
+      if (v) csv << *v;
+    }
+    if (discs) {
+      csv << ',';
+      if (r.bts_MPa) csv << *r.bts_MPa;
     }
     csv << '\n';
   }
@@ -120,6 +151,7 @@ int execute(const SweepArgs& a) {
     if (!(wd >= 2 && wd <= 500))
       throw InputError(fmt::format("--w-over-d: {} is outside the allowed range [2, 500]", wd));
   const calibrate::DesignRanges ranges = design_ranges(a.ranges);  // parsed once, refused first
+  const calibrate::BatchTests tests = study_tests(a.tests);
   Scene base = a.scene.empty() ? calibrate::sensitivity_base() : read_scene(a.scene);
   // Default sizes: the thesis' w/d 45 costs ~40 s per UCS test; w/d 20 keeps a sweep in minutes.
   base.specimen.width_over_d = a.width_over_d.value_or(a.kind == "resolution" ? 45.0 : 20.0);
@@ -155,15 +187,20 @@ int execute(const SweepArgs& a) {
   if (a.kind == "design")
     name += fmt::format("/n{}/seed{}", a.count, a.design_seed) + ranges.name_suffix();
   if (a.kind == "resolution") name += fmt::format("/wd{:g}", fmt::join(a.w_over_d, "-"));
+  // The tests are part of the name when they are not the default pair: a study is one set of runs.
+  if (tests != calibrate::property_tests()) {
+    name += "/tests";
+    for (solver::LabTestKind t : tests) name += std::string("_") + solver::lab_test(t).name;
+  }
   if (!a.scene.empty()) name += "/" + scene_label(a.scene);
   const std::vector<StudyRow> rows =
-      calibrate::run_study(name, points, realisations, store_path, workers, a.no_progress);
+      calibrate::run_study(name, points, realisations, store_path, workers, a.no_progress, tests);
   if (!cluster.coordinator()) return 0;
-  write_rows(out + "/" + a.kind + "_runs.csv", points, rows);
+  write_rows(out + "/" + a.kind + "_runs.csv", points, rows, tests);
   const auto summary = per_point(points, rows);
   int failed = 0;
   for (const StudyRow& r : rows)
-    failed += !calibrate::is_lab_value(r.ucs_status) + !calibrate::is_lab_value(r.tension_status);
+    for (const auto& [kind, status] : r.statuses) failed += !calibrate::is_lab_value(status);
   nlohmann::json report{{"study", name},
                         {"store", store_path},
                         {"points", points.size()},
@@ -305,6 +342,10 @@ void add_sweep_command(CLI::App& app) {
                     "the box, NAME=LOW:HIGH, repeatable (defaults: k_star=1.2:4, E_star_GPa=5:100, "
                     "t_MPa=1:30, c_over_t=1:20, phi_b_deg=15:55)");
     }
+    c->add_option("--tests", a->tests,
+                  "lab tests per realisation, comma-separated: ucs, tension, brazilian (default "
+                  "ucs,tension; a design with brazilian gives `rockcal regress` its BTS/t data)")
+        ->delimiter(',');
     add_batch_flags(c, *a, "output folder (default out/sweep_<kind>)");
     c->callback([a] { execute(*a); });
   }

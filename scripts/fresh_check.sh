@@ -4,7 +4,9 @@
 # FIRST_SEED, default 500000 + the rock's default first seed, i.e. 500001 + 1000 (FNV-1a(rock.name)
 # mod 400): far from the calibration's batches, which count up from at most 399001, and a packing
 # sample of the rock's own, since genesis ignores the micro-parameters), N_UCS UCS
-# tests and N_TENSION direct-tension tests (defaults 10 and 30), two at a time; prints per property
+# tests and N_TENSION tests of the rock's tensile test (direct tension, or the Brazilian test when
+# target.ts_test = "brazilian": a disc that did not split centrally is no BTS) (defaults 10 and
+# 30), two at a time; prints per property
 # the fresh mean, its standard error and 95 % interval, the relative error from the target and
 # whether it is within 3 % (UCS, TS) or 2 % (E, nu); writes fresh_check.json beside the report.
 # N_UCS and N_TENSION are the first round; where the scatter leaves the fresh mean's standard
@@ -24,6 +26,9 @@ for ch in tomllib.load(open(sys.argv[1], "rb"))["rock"]["name"].encode():
 print(500001 + 1000 * (h % 400))
 PY
 )}
+# The tensile test: "tension" (direct tension, TS_MPa) or "brazilian" (BTS_MPa).
+tt=$(python3 -c 'import sys, tomllib; t = tomllib.load(open(sys.argv[1], "rb"))["target"].get("ts_test", "direct_tension"); print("brazilian" if t == "brazilian" else "tension")' "$rock")
+export FRESH_TS_TEST=$tt
 rockcal=${ROCKCAL:-$(dirname "$0")/../build/rockcal}
 jobs=${JOBS:-2}
 work="$dir/fresh"
@@ -57,37 +62,40 @@ run_lines() {
 # and MAX_TENSION (120): prints "UCS_COUNT TENSION_COUNT".
 needed() {
   python3 - "$work" "${MAX_SE:-0.01}" "${MAX_UCS:-60}" "${MAX_TENSION:-120}" "$1" "$2" <<'PY'
-import glob, json, math, sys
+import glob, json, math, os, sys
 work, max_se, cap_u, cap_t, n_u, n_t = sys.argv[1], float(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5]), int(sys.argv[6])
-vals = {"ucs": [], "tension": []}
+tt = os.environ["FRESH_TS_TEST"]
+vals = {"ucs": [], tt: []}
 for f in glob.glob(work + "/*_*.json"):
     try: j = json.load(open(f))
     except Exception: continue
-    for kind, key in (("ucs", "UCS_MPa"), ("tension", "TS_MPa")):
+    for kind, key in (("ucs", "UCS_MPa"), ("tension", "TS_MPa"), ("brazilian", "BTS_MPa")):
         r = j.get(kind)
-        if r and r.get("status") in ("completed", "strain_limit") and key in r: vals[kind].append(r[key])
+        if kind not in vals or not r or kind == "brazilian" and r.get("central_split") != 1.0: continue
+        if r.get("status") in ("completed", "strain_limit") and key in r: vals[kind].append(r[key])
 def need(v, n, cap):
     if len(v) < 3: return n
     m = sum(v) / len(v); sd = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1))
     return min(cap, max(n, math.ceil((sd / m / max_se) ** 2)))
-print(need(vals["ucs"], n_u, cap_u), need(vals["tension"], n_t, cap_t))
+print(need(vals["ucs"], n_u, cap_u), need(vals[tt], n_t, cap_t))
 PY
 }
 {
   for ((s = first; s < first + n_ucs; ++s)); do echo "ucs $s"; done
-  for ((s = first; s < first + n_tension; ++s)); do echo "tension $s"; done
+  for ((s = first; s < first + n_tension; ++s)); do echo "$tt $s"; done
 } | run_lines
 # Sequentially: more specimens where the scatter leaves the standard error above max_se.
 read -r want_ucs want_tension < <(needed "$n_ucs" "$n_tension")
 if ((want_ucs > n_ucs || want_tension > n_tension)); then
-  echo "fresh check: the scatter asks for $want_ucs UCS and $want_tension tension specimens (standard error <= ${MAX_SE:-0.01} of the mean)" >&2
+  echo "fresh check: the scatter asks for $want_ucs UCS and $want_tension $tt specimens (standard error <= ${MAX_SE:-0.01} of the mean)" >&2
   {
     for ((s = first + n_ucs; s < first + want_ucs; ++s)); do echo "ucs $s"; done
-    for ((s = first + n_tension; s < first + want_tension; ++s)); do echo "tension $s"; done
+    for ((s = first + n_tension; s < first + want_tension; ++s)); do echo "$tt $s"; done
   } | run_lines
 fi
 python3 - "$rock" "$work" "$dir/fresh_check.json" <<'PY'
-import json, math, sys, tomllib, glob
+import json, math, os, sys, tomllib, glob
+tt = os.environ["FRESH_TS_TEST"]
 rock = tomllib.load(open(sys.argv[1], "rb"))
 t = rock["target"]
 target = {"UCS": t["ucs_MPa"], "TS": t["ts_MPa"], "E": t["E_GPa"], "nu": t["nu"]}
@@ -97,7 +105,7 @@ status = {}
 for f in sorted(glob.glob(sys.argv[2] + "/*_*.json")):
     try: j = json.load(open(f))
     except Exception: continue
-    for kind in ("ucs", "tension"):
+    for kind in ("ucs", tt):
         if kind not in j: continue
         r = j[kind]
         status[r.get("status")] = status.get(r.get("status"), 0) + 1
@@ -105,9 +113,12 @@ for f in sorted(glob.glob(sys.argv[2] + "/*_*.json")):
         if kind == "ucs":
             for k, name in (("UCS", "UCS_MPa"), ("E", "E_GPa"), ("nu", "nu")):
                 if name in r: values[k].append(r[name])
-        elif "TS_MPa" in r: values["TS"].append(r["TS_MPa"])
+        elif kind == "tension" and "TS_MPa" in r: values["TS"].append(r["TS_MPa"])
+        elif kind == "brazilian" and "BTS_MPa" in r:
+            if r.get("central_split") == 1.0: values["TS"].append(r["BTS_MPa"])
+            else: status["brazilian_not_central"] = status.get("brazilian_not_central", 0) + 1
 T95 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262}
-out = {"rock": rock["rock"]["name"], "statuses": status, "properties": {}}
+out = {"rock": rock["rock"]["name"], "ts_test": tt, "statuses": status, "properties": {}}
 ok = True
 print(f"fresh check of {rock['rock']['name']}: run statuses {status}")
 print("  property   target     fresh mean   n   std. error   95 % interval        rel. error  allowed  within")

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "lab_protocol.hpp"
 #include "rockcal/solver/lab_test.hpp"
@@ -64,6 +65,52 @@ TEST(Brazilian, GenesisPacksADiscInItsCircularVessel) {
 // Loads an unbreakable disc elastically between the platens and compares the mean stress of the
 // grains near its centre (the contact-force formula sigma = -(1/A) sum f l over the contacts in
 // a circle) with the closed form averaged over the same circle.
+// The grains a platen touches at the start (at zero force): those of its loading arc.
+std::vector<std::int32_t> touching(const Wall& wall, const Particles& p) {
+  std::vector<std::int32_t> out;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double overlap = p.radius[i] - wall.normal_sign * (p.y[i] - wall.position) -
+                           (wall.seat.empty() ? 0.0 : wall.seat[i]);
+    if (overlap > -1e-12 * p.radius[i]) out.push_back(std::int32_t(i));
+  }
+  return out;
+}
+
+TEST(Brazilian, EachPlatenSeatsOnTheRimGrainsOfItsLoadingArc) {
+  // A flat platen on the outermost grain alone let a sandstone disc (w/d 45, seed 6) roll 1.6 deg
+  // under the couple of two off-axis contacts and stop at 2.4 MPa, a third of its BTS.
+  FlatJointOptions c;
+  for (int seed = 1; seed <= 3; ++seed) {
+    const SpecimenOptions o = disc(30, std::uint64_t(seed));
+    const Specimen sp = generate_specimen(o, c, {});
+    const double R = 0.5 * o.width;
+    for (const double arc_deg : {0.0, 10.0, 20.0}) {
+      World w;
+      for (std::size_t i = 0; i < sp.particles.size(); ++i)
+        w.particles.add(sp.particles.x[i], sp.particles.y[i], sp.particles.radius[i], o.density);
+      LoadingOptions loading;
+      loading.brazilian_arc = arc_deg * kPi / 180;
+      detail::make_brazilian_protocol()->setup(w, sp, c, loading, 0.02);
+      for (const Wall& wall : w.walls) {
+        const std::vector<std::int32_t> seated = touching(wall, w.particles);
+        if (arc_deg == 0.0) {
+          EXPECT_EQ(seated.size(), 1u) << "seed " << seed;  // the outermost grain
+          continue;
+        }
+        // 2 R sin(a) / d ~ 2.6 grain diameters at 10 deg, w/d 30: at least 2 grains, all on the
+        // arc and on the platen's side.
+        EXPECT_GE(seated.size(), arc_deg == 10.0 ? 2u : 4u) << "seed " << seed;
+        for (std::int32_t i : seated) {
+          const double dx = w.particles.x[i] - R, dy = w.particles.y[i] - R;
+          EXPECT_LE(std::fabs(dx), R * std::sin(0.5 * arc_deg * kPi / 180) + 1e-12);
+          EXPECT_LT(wall.normal_sign * dy, 0.0);
+          EXPECT_GT(std::hypot(dx, dy) + w.particles.radius[i], 0.9 * R);
+        }
+      }
+    }
+  }
+}
+
 TEST(Brazilian, ElasticStageCarriesTheClosedFormStressesOfADisc) {
   FlatJointOptions c;
   c.E_star = 10e9;
@@ -112,9 +159,10 @@ TEST(Brazilian, ElasticStageCarriesTheClosedFormStressesOfADisc) {
     ratio_yy += syy / (eyy / area) / seeds;
   }
   // Tension across the loaded diameter, 2P/(pi D) at the centre, and three times that in
-  // compression along it (measured: 1.016 and 0.991 of the closed form over seeds 1-3). Flat
-  // platens spread each load over a few grains, which the closed form's line loads do not; at
-  // the centre that changes the stresses by well under 5 %.
+  // compression along it (measured: 1.007 and 0.985 of the closed form over seeds 1-3). The
+  // platens spread each load over the grains of their 10 deg arc, which the closed form's line
+  // loads do not; at the centre that lowers both by ~1 % (Hondros 1959: (sin 2a - a)/a = 0.990
+  // for the tension at 2a = 10 deg).
   EXPECT_NEAR(ratio_xx, 1.0, 0.08);
   EXPECT_NEAR(ratio_yy, 1.0, 0.08);
 }

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "../calibrate/src/batch_internal.hpp"
+#include "rockcal/calibrate/calibration.hpp"
 #include "rockcal/calibrate/lab_values.hpp"
 #include "rockcal/calibrate/run_cache.hpp"
 #include "rockcal/calibrate/scene.hpp"
@@ -89,6 +90,43 @@ TEST(LabTests, LabValuesCountQuasiStaticRunsOnly) {
       lab_values({run_of(LabTestKind::kUniaxialCompression, "dynamic", {{"UCS_MPa", 60.0}}),
                   run_of(LabTestKind::kDirectTension, "completed", {{"TS_MPa", NAN}})});
   for (const auto& v : dynamic) EXPECT_FALSE(v.has_value());
+}
+
+TEST(LabTests, ABrazilianTargetReadsTheBtsOfDiscsThatSplitAlongTheirDiameter) {
+  const Properties bts = calibrated_properties(LabTestKind::kBrazilian);
+  EXPECT_STREQ(bts[1].name, "BTS");
+  EXPECT_EQ(property_tests(bts),
+            (BatchTests{LabTestKind::kUniaxialCompression, LabTestKind::kBrazilian}));
+  const LabRun ucs = run_of(LabTestKind::kUniaxialCompression, "completed",
+                            {{"UCS_MPa", 50.0}, {"E_GPa", 20.0}, {"nu", 0.21}});
+  const LabRun tension = run_of(LabTestKind::kDirectTension, "completed", {{"TS_MPa", 5.0}});
+  const LabRun split =
+      run_of(LabTestKind::kBrazilian, "completed", {{"BTS_MPa", 3.5}, {"central_split", 1.0}});
+  const LabRun chord =
+      run_of(LabTestKind::kBrazilian, "completed", {{"BTS_MPa", 2.0}, {"central_split", 0.0}});
+  const LabValues valid = lab_values({ucs, tension, split}, bts);
+  ASSERT_TRUE(valid[1]);
+  EXPECT_EQ(*valid[1], 3.5);  // the disc's, not direct tension's
+  EXPECT_EQ(*valid[0], 50.0);
+  EXPECT_FALSE(lab_values({ucs, chord}, bts)[1]);  // no central split: no BTS
+  EXPECT_FALSE(lab_values({ucs, run_of(LabTestKind::kBrazilian, "completed", {{"BTS_MPa", 3.5}})},
+                          bts)[1]);                       // a run that does not say where it split
+  EXPECT_EQ(*lab_values({ucs, tension, split})[1], 5.0);  // by default TS is direct tension's
+  EXPECT_THROW(calibrated_properties(LabTestKind::kBiaxial), std::invalid_argument);
+}
+
+TEST(LabTests, ACalibrationAgainstABtsInvertsTheBrazilianRelation) {
+  regress::Relations r = regress::paper_relations();
+  EXPECT_THROW(relations_for(r, LabTestKind::kBrazilian), std::invalid_argument);
+  EXPECT_EQ(relations_for(r, LabTestKind::kDirectTension).tensile.coefficients,
+            r.tensile.coefficients);
+  r.brazilian = {"log_linear", {-0.16, 0.61}};
+  const regress::Relations bts = relations_for(r, LabTestKind::kBrazilian);
+  EXPECT_EQ(bts.tensile.coefficients, r.brazilian.coefficients);
+  EXPECT_EQ(bts.ucs.coefficients, r.ucs.coefficients);
+  // TS = t (a ln k* + b): the same micro-parameters predict the relation's BTS.
+  const regress::MicroParameters m{2.0, 20.0, 10.0, 50.0};
+  EXPECT_NEAR(regress::predict(bts, m, 35.0).ts_MPa, 10.0 * (-0.16 * std::log(2.0) + 0.61), 1e-12);
 }
 
 }  // namespace

@@ -210,7 +210,8 @@ const Refusal kCases[] = {
   {"calibrate_rock_unknown_key", "calibrate --rock {in} --out {out}", "unknown key rock.colour", "[rock]\nname = \"r\"\ncolour = \"grey\"\n"},
   {"calibrate_rock_unknown_table", "calibrate --rock {in} --out {out}", "unknown table [solver]", ROCK_HEAD ROCK_TARGETS "[solver]\nx = 1\n"},
   {"calibrate_rock_wrong_type", "calibrate --rock {in} --out {out}", "target.E_GPa must be a number", ROCK_HEAD "ucs_MPa = 100.0\nts_MPa = 10.0\nE_GPa = \"30\"\nnu = 0.25\n"},
-  {"calibrate_rock_brazilian", "calibrate --rock {in} --out {out}", "direct tension", ROCK_HEAD ROCK_TARGETS "ts_test = \"brazilian\"\n"},
+  {"calibrate_rock_ts_test", "calibrate --rock {in} --out {out}", "target.ts_test = \"splitting\" is not a tensile test (allowed: \"direct_tension\", the default, or \"brazilian\"", ROCK_HEAD ROCK_TARGETS "ts_test = \"splitting\"\n"},
+  {"calibrate_rock_brazilian_without_relation", "calibrate --rock {in} --coefficients {data}/coefficients/paper.toml --out {out}", "target.ts_test = \"brazilian\" needs a BTS/t relation", ROCK_HEAD ROCK_TARGETS "ts_test = \"brazilian\"\n"},
   {"calibrate_rock_realisations", "calibrate --rock {in} --out {out}", "calibration.realisations = 0", ROCK_HEAD ROCK_TARGETS "[calibration]\nrealisations = 0\n"},
   {"calibrate_rock_realisations_word", "calibrate --rock {in} --out {out}", "calibration.realisations must be \"auto\" or an integer in [1, 100]", ROCK_HEAD ROCK_TARGETS "[calibration]\nrealisations = \"many\"\n"},
   {"calibrate_rock_first_seed", "calibrate --rock {in} --out {out}", "calibration.first_seed = 0 is outside the allowed range [1, 2^62]", ROCK_HEAD ROCK_TARGETS "[calibration]\nfirst_seed = 0\n"},
@@ -531,6 +532,45 @@ TEST(StoredRuns, RegressIntoAnExistingFolderWritesTheFileAndPlotsInsideIt) {
   EXPECT_EQ(std::system((in + exe +
                          " invert --targets ucs=50,ts=5,E=20,nu=0.2 --coefficients "
                          "fits/coefficients.toml >/dev/null 2>&1")
+                            .c_str()) >>
+                8,
+            0);
+
+  // A design of Brazilian discs alone: its BTS/t relation is added to a full file (--base),
+  // whose four relations stay as they were; without --base the missing four are refused.
+  ASSERT_EQ(std::system((in + exe +
+                         " sweep design --wd 6 --count 12 --tests brazilian --db store.db --out "
+                         "discs --no-progress >/dev/null 2>&1")
+                            .c_str()),
+            0);
+  const std::string study = " regress --study sweep/design/wd6/R1/n12/seed1/tests_brazilian";
+  EXPECT_EQ(
+      std::system((in + exe + study + " --db store.db --out alone.toml >refused 2>&1").c_str()) >>
+          8,
+      3);
+  EXPECT_NE(slurp(dir / "refused").find("the poisson relation cannot be fitted"), std::string::npos)
+      << slurp(dir / "refused");
+  ASSERT_EQ(std::system((in + exe + study +
+                         " --db store.db --base fits/coefficients.toml --out with_bts.toml "
+                         ">said 2>&1")
+                            .c_str()),
+            0)
+      << slurp(dir / "said");
+  const std::string base = slurp(dir / "fits" / "coefficients.toml");
+  const std::string with = slurp(dir / "with_bts.toml");
+  const auto table = [](const std::string& text, const std::string& name) {
+    const std::size_t at = text.find("\n[" + name + "]");
+    return at == std::string::npos ? std::string() : text.substr(at, text.find("\n[", at + 1) - at);
+  };
+  for (const char* name : {"poisson", "modulus", "tensile", "ucs", "design"}) {
+    EXPECT_FALSE(table(base, name).empty()) << name;
+    EXPECT_EQ(table(with, name), table(base, name)) << name;
+  }
+  EXPECT_EQ(table(base, "brazilian"), "");
+  EXPECT_NE(table(with, "brazilian").find("model = \"log_linear\""), std::string::npos) << with;
+  EXPECT_EQ(std::system((in + exe +
+                         " invert --targets ucs=50,ts=5,E=20,nu=0.2 --coefficients "
+                         "with_bts.toml >/dev/null 2>&1")
                             .c_str()) >>
                 8,
             0);

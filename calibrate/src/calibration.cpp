@@ -74,9 +74,10 @@ Verification run_batch_at(const CalibrationRequest& req, const regress::MicroPar
   v.micro = micro;
   v.ucs_tests = plan.ucs;
   v.tension_tests = plan.tension;
-  // The test of the UCS and of the TS (kProperties): UCS tests on the first plan.ucs seeds,
-  // tension tests on the first plan.tension.
-  const solver::LabTestKind compression = kProperties[0].test, tensile = kProperties[1].test;
+  // The test of the UCS and of the TS (direct tension or Brazilian, the rock's ts_test): UCS
+  // tests on the first plan.ucs seeds, tension tests on the first plan.tension.
+  const Properties properties = calibrated_properties(req.rock.ts_test);
+  const solver::LabTestKind compression = properties[0].test, tensile = properties[1].test;
   for (int j = 0; j < n; ++j) {
     const std::uint64_t seed = first_seed + std::uint64_t(j);
     v.seeds.push_back(seed);
@@ -107,7 +108,7 @@ Verification run_batch_at(const CalibrationRequest& req, const regress::MicroPar
         ++generated;
       }
     }
-    const LabValues measured = lab_values(done[j].runs);
+    const LabValues measured = lab_values(done[j].runs, properties);
     for (int k = 0; k < 4; ++k) {
       if (!measured[k]) continue;
       values[k].push_back(*measured[k]);
@@ -280,15 +281,19 @@ Reachability check_envelope(const Rock& rock, const Envelope& e) {
   Reachability r;
   const double ratio = rock.target.ucs_MPa / rock.target.ts_MPa;
   const double nu = rock.target.nu;
-  r.nearest_ucs_over_ts = std::clamp(ratio, e.ucs_over_ts_min, e.ucs_over_ts_max);
+  const bool bts = rock.ts_test == solver::LabTestKind::kBrazilian;
+  const double lo = e.ucs_over_ts_min * (bts ? e.dt_over_bts_min : 1.0);
+  const double hi = e.ucs_over_ts_max * (bts ? e.dt_over_bts_max : 1.0);
+  const char* ts = bts ? "BTS" : "TS";
+  r.nearest_ucs_over_ts = std::clamp(ratio, lo, hi);
   r.nearest_nu = std::clamp(nu, e.nu_min, e.nu_max);
   std::string why;
   if (r.nearest_ucs_over_ts != ratio)
     why = fmt::format(
-        "UCS/TS = {:.3g} lies outside what the model produces [{:g}, {:g}] (nearest: "
-        "{:g}, e.g. UCS {:.4g} MPa with TS {:g} MPa)",
-        ratio, e.ucs_over_ts_min, e.ucs_over_ts_max, r.nearest_ucs_over_ts,
-        r.nearest_ucs_over_ts * rock.target.ts_MPa, rock.target.ts_MPa);
+        "UCS/{} = {:.3g} lies outside what the model produces [{:.3g}, {:.3g}] (nearest: "
+        "{:.3g}, e.g. UCS {:.4g} MPa with {} {:g} MPa)",
+        ts, ratio, lo, hi, r.nearest_ucs_over_ts, r.nearest_ucs_over_ts * rock.target.ts_MPa, ts,
+        rock.target.ts_MPa);
   if (r.nearest_nu != nu)
     why += fmt::format(
         "{}2D nu = {:.3g} lies outside what the model produces [{:g}, {:g}] "
@@ -301,6 +306,16 @@ Reachability check_envelope(const Rock& rock, const Envelope& e) {
   return r;
 }
 
+regress::Relations relations_for(const regress::Relations& relations, solver::LabTestKind ts_test) {
+  regress::Relations out = relations;
+  if (ts_test != solver::LabTestKind::kBrazilian) return out;
+  if (relations.brazilian.model.empty())
+    throw std::invalid_argument("the relations (" + relations.source +
+                                ") have no BTS/t relation ([brazilian])");
+  out.tensile = relations.brazilian;
+  return out;
+}
+
 CalibrationReport calibrate_rock(const CalibrationRequest& req) {
   Cluster& cluster = Cluster::get();
   const auto start = std::chrono::steady_clock::now();
@@ -311,10 +326,11 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   };
   const Rock& rock = req.rock;
+  const regress::Relations relations = relations_for(req.relations, rock.ts_test);
   CalibrationReport rep;
   // 0 + 1: the relations' proposal, and whether they can reach the targets at all.
   rep.envelope = check_envelope(rock, req.envelope);
-  rep.initial = regress::invert_nlopt(req.relations, rock.target, rock.phi_b_deg);
+  rep.initial = regress::invert_nlopt(relations, rock.target, rock.phi_b_deg);
   if ((!rep.envelope.reachable || !rep.initial.reachable) && !req.force) {
     rep.status = CalibrationStatus::kUnreachable;
     rep.message = !rep.envelope.reachable
@@ -387,7 +403,7 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
     }
     IterationRecord rec;
     rec.iteration = it;
-    rec.predicted = regress::predict(req.relations, micro, rock.phi_b_deg);
+    rec.predicted = regress::predict(relations, micro, rock.phi_b_deg);
     const auto predicted = as_array(rec.predicted);
     if (it > 1) rec.prediction = population_at(observations, predicted, target, tol);
     rec.verification = run_batch_at(req, micro, plan, next_seed, predicted, study,
@@ -437,7 +453,7 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
         for (int k = 0; k < 4; ++k)
           if (!needs_correction(rec.estimate, k, tol[k])) next[k] = aimed[k];
         aimed = next;
-        micro = regress::invert_nlopt(req.relations, from_array(aimed), rock.phi_b_deg).micro;
+        micro = regress::invert_nlopt(relations, from_array(aimed), rock.phi_b_deg).micro;
         correction_pending = true;
         // A small correction (every estimate within the tolerance) lands near: half of what the
         // estimate still needs goes to the new proposal, so that the accepted proposal's
@@ -468,9 +484,8 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
   rep.untested_correction = correction_pending;
   PopulationReport accepted = last.estimate;
   if (correction_pending)
-    accepted = population_at(observations,
-                             as_array(regress::predict(req.relations, micro, rock.phi_b_deg)),
-                             target, tol);
+    accepted = population_at(
+        observations, as_array(regress::predict(relations, micro, rock.phi_b_deg)), target, tol);
   rep.population = accepted;
   rep.verification.micro = correction_pending ? micro : last.verification.micro;
   rep.verification.ucs_tests = rep.ucs_tests;
@@ -643,6 +658,9 @@ std::string report_json(const CalibrationRequest& req, const CalibrationReport& 
                  {"E", rock.target.E_GPa},
                  {"nu", rock.target.nu},
                  {"units", {{"UCS", "MPa"}, {"TS", "MPa"}, {"E", "GPa"}, {"nu", "-"}}}};
+  // The report's keys name the four properties as kProperties does whatever the tensile test;
+  // ts_test says which test the TS target and every TS value are of.
+  j["ts_test"] = solver::lab_test(rock.ts_test).name;
   j["tolerance"] = rock.tolerance;
   for (int k = 0; k < 4; ++k) j["tolerances"][kProperties[k].name] = rock.tolerances()[k];
   j["relations"] = req.relations.source;

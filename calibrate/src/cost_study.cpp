@@ -18,10 +18,6 @@ struct Knob {
   std::function<void(Scene&, double)> set;
 };
 
-std::optional<double> property(const StudyRow& r, int k) {
-  return k == 0 ? r.ucs_MPa : k == 1 ? r.ts_MPa : k == 2 ? r.E_GPa : r.nu;
-}
-
 // One setting's row from its realisations.
 CostRow summarise(const std::string& knob, double value, const std::vector<const StudyRow*>& rows) {
   CostRow out;
@@ -33,17 +29,17 @@ CostRow summarise(const std::string& knob, double value, const std::vector<const
     double sum = 0;
     int n = 0;
     for (const StudyRow* r : rows)
-      if (auto v = property(*r, k)) sum += *v, ++n;
+      if (auto v = r->values[k]) sum += *v, ++n;
     if (n > 0) out.mean[k] = sum / n;
   }
   for (const StudyRow* r : rows) {
     out.cpu_seconds += r->wall_seconds;
-    for (const std::string* status : {&r->ucs_status, &r->tension_status}) {
+    for (const auto& [kind, status] : r->statuses) {
       ++out.runs;
-      if (is_lab_value(*status))
+      if (is_lab_value(status))
         ++out.lab_values;
       else
-        ++other[*status];
+        ++other[status];
     }
   }
   for (const auto& [status, n] : other)

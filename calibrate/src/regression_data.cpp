@@ -26,7 +26,7 @@ RegressionData regression_data(db::RunStore& store, long study_id) {
     const double point[5] = {k, E, t, c / t, get("phi_b_deg")};
     for (int p = 0; p < 5; ++p)
       d.span[p] = {std::min(d.span[p][0], point[p]), std::max(d.span[p][1], point[p])};
-    auto& rel = d.relations;
+    auto& rel = d.relations;  // kRelationTables' order
     if (v.count("nu")) {
       rel[0].x.push_back({k});
       rel[0].y.push_back(get("nu"));
@@ -38,6 +38,10 @@ RegressionData regression_data(db::RunStore& store, long study_id) {
     if (v.count("TS_MPa")) {
       rel[2].x.push_back({k});
       rel[2].y.push_back(get("TS_MPa") / t);
+    }
+    if (v.count("BTS_MPa") && get("central_split") == 1.0) {
+      rel[4].x.push_back({k});
+      rel[4].y.push_back(get("BTS_MPa") / t);
     }
     if (v.count("UCS_MPa")) {
       rel[3].x.push_back({k, std::tan(phi), E / c, t / c});

@@ -134,7 +134,7 @@ std::vector<StudyPoint> design_points(const Scene& base, int count, std::uint64_
 
 std::vector<StudyRow> run_study(const std::string& name, const std::vector<StudyPoint>& points,
                                 int realisations, const std::string& store_path, int workers,
-                                bool quiet) {
+                                bool quiet, const BatchTests& tests) {
   std::vector<Scene> scenes;
   std::vector<StudyRow> rows;
   for (std::size_t i = 0; i < points.size(); ++i)
@@ -142,23 +142,23 @@ std::vector<StudyRow> run_study(const std::string& name, const std::vector<Study
       Scene s = points[i].scene;
       s.specimen.seed = std::uint64_t(r);
       scenes.push_back(s);
-      rows.push_back({i, std::uint64_t(r), {}, {}, {}, {}, {}, {}});
+      StudyRow row;
+      row.point = i;
+      row.seed = std::uint64_t(r);
+      rows.push_back(row);
     }
-  const std::vector<SceneRuns> done = run_batch(scenes, store_path, workers, name, quiet, name);
+  const std::vector<SceneRuns> done = run_batch(scenes, store_path, workers, name, quiet, name,
+                                                std::vector<BatchTests>(scenes.size(), tests));
   for (std::size_t j = 0; j < done.size(); ++j) {
     StudyRow& row = rows[j];
-    const LabRun* ucs = find_run(done[j], kProperties[0].test);
-    const LabRun* ten = find_run(done[j], kProperties[1].test);
-    row.ucs_status = ucs ? ucs->record.status : "";
-    row.tension_status = ten ? ten->record.status : "";
-    const LabValues v = lab_values(done[j].runs);
-    row.ucs_MPa = v[0];
-    row.ts_MPa = v[1];
-    row.E_GPa = v[2];
-    row.nu = v[3];
-    for (const LabRun& run : done[j].runs)
+    for (const LabRun& run : done[j].runs) {
+      row.statuses.emplace_back(run.kind, run.record.status);
       row.wall_seconds +=
           run.record.wall_seconds + stored_value(run.record, "genesis_seconds").value_or(0.0);
+    }
+    row.values = lab_values(done[j].runs);
+    row.bts_MPa =
+        lab_values(done[j].runs, calibrated_properties(solver::LabTestKind::kBrazilian))[1];
   }
   return rows;
 }

@@ -4,6 +4,7 @@
 // sigma_xx = 2F / (pi D) across the loaded diameter; BTS is that stress at the peak force. The
 // valid failure is a split along the loaded diameter, which the test checks from where the
 // broken elements lie.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -20,6 +21,24 @@ constexpr double kCentralShare = 0.5;
 // Broken elements closer than (0.5 - kLoadingZone) D to a platen are the loading zones'.
 constexpr double kLoadingZone = 0.35;
 
+// Seats a platen on the rim grains within half_arc of the loaded diameter on its side of the disc
+// (centre cx, cy; the vessel's radius): each touches it at zero force (a negative seat, its gap),
+// so the load enters over the arc from the first step. A rim grain lines the vessel's circle to
+// within half its radius (genesis packs the disc against the ring). The outermost grain has gap
+// zero whatever the arc.
+void seat_on_arc(Wall& wall, const Particles& p, double cx, double cy, double radius,
+                 double half_arc) {
+  const double half_width = radius * std::sin(half_arc);
+  wall.seat.assign(p.size(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double dx = p.x[i] - cx, dy = p.y[i] - cy;
+    const bool this_side = wall.normal_sign * dy < 0.0;  // the bottom platen seats the lower rim
+    const bool rim = std::hypot(dx, dy) + 1.5 * p.radius[i] >= radius;
+    if (!this_side || !rim || std::fabs(dx) > half_width) continue;
+    wall.seat[i] = std::min(0.0, p.radius[i] - wall.normal_sign * (p.y[i] - wall.position));
+  }
+}
+
 class BrazilianTest final : public LabProtocol {
  public:
   double loaded_length(const SpecimenOptions& specimen) const override { return specimen.width; }
@@ -30,13 +49,13 @@ class BrazilianTest final : public LabProtocol {
   double boundary_velocity(const LoadingOptions& loading) const override {
     return loading.brazilian_velocity;
   }
-  void setup(World& w, const Specimen& sp, const FlatJointOptions& c, const LoadingOptions&,
+  void setup(World& w, const Specimen& sp, const FlatJointOptions& c, const LoadingOptions& loading,
              double velocity) override {
     const Particles& p = w.particles;
     const double wall_E = platen_modulus(c);
     diameter_ = sp.options.width;
     centre_x_ = centre_y_ = 0.5 * sp.options.width;
-    // Each platen touches the outermost grain without force: no seat is needed.
+    // Each platen is put at the outermost grain and seated on the rim grains of its loading arc.
     double bottom = 1e300, top = -1e300;
     for (std::size_t i = 0; i < p.size(); ++i) {
       bottom = std::min(bottom, p.y[i] - p.radius[i]);
@@ -45,6 +64,8 @@ class BrazilianTest final : public LabProtocol {
     gap0_ = top - bottom;
     w.walls = {make_wall(1, bottom, 1.0, velocity, wall_E),
                make_wall(1, top, -1.0, -velocity, wall_E)};
+    for (Wall& wall : w.walls)
+      seat_on_arc(wall, p, centre_x_, centre_y_, 0.5 * diameter_, 0.5 * loading.brazilian_arc);
     gauge_.setup(p);
   }
   Measurement measure(const World& w) const override {

@@ -79,6 +79,8 @@ const OptionField<L> kLoading[] = {
     real<L>("test", "grip_velocity", "grip_velocity_m_s", 1.0, 0.0, 100.0, true, &L::grip_velocity),
     real<L>("test", "brazilian_velocity", "brazilian_velocity_m_s", 1.0, 0.0, 100.0, true,
             &L::brazilian_velocity),
+    real<L>("test", "brazilian_arc", "brazilian_arc_deg", kDeg, 0.0, 60.0 * kDeg, false,
+            &L::brazilian_arc),
     real<L>("test", "confining_stress", "confining_stress_MPa", 1e6, 0.0, 1e9, false,
             &L::confining_stress),
     real<L>("test", "strain_rate", "strain_rate_per_s", 1.0, 0.0, 1e4, false, &L::strain_rate),

@@ -370,9 +370,12 @@ void World::rebuild() {
   for (Wall& w : walls) {
     w.near.clear();
     const std::vector<double>& coord = w.axis == 0 ? p.x : p.y;
-    for (std::size_t i = 0; i < n; ++i)
-      if (w.normal_sign * (coord[i] - w.position) < p.radius[i] + skin)
+    // A grain seated at a gap (negative seat) is in reach from that gap on.
+    for (std::size_t i = 0; i < n; ++i) {
+      const double gap = w.seat.empty() ? 0.0 : -std::min(0.0, w.seat[i]);
+      if (w.normal_sign * (coord[i] - w.position) < p.radius[i] + gap + skin)
         w.near.push_back(std::int32_t(i));
+    }
     w.moved_since_build = 0.0;
   }
   for (RingWall& ring : rings) {

@@ -45,7 +45,8 @@ struct Wall {
   std::vector<std::int32_t> near;  // particles within reach since the last rebuild
   // Per particle: the overlap at which its contact with this wall carries no force. A platen put
   // where the vessel wall was starts touching every boundary grain without force, as fistPkg
-  // does by removing grain-wall overlaps after bonding. Empty: no offsets.
+  // does by removing grain-wall overlaps after bonding; a negative one is a gap at which a grain
+  // short of the wall already touches it (a Brazilian platen's loading arc). Empty: no offsets.
   std::vector<double> seat;
 };
 inline Wall make_wall(int axis, double position, double normal_sign, double velocity,

@@ -86,6 +86,9 @@ struct IterationRecord {
 struct Envelope {
   double ucs_over_ts_min = 2.6, ucs_over_ts_max = 33.0;
   double nu_min = 0.027, nu_max = 0.366;
+  // A Brazilian target: UCS/BTS = (UCS/DT)(DT/BTS), with DT/BTS as the Brazilian test gives it
+  // on the thesis' rocks (docs/brazilian.md).
+  double dt_over_bts_min = 1.0, dt_over_bts_max = 1.6;
   std::string source = "docs/envelope.md (rockcal envelope, w/d 20)";
 };
 
@@ -97,6 +100,11 @@ struct Reachability {
   double nearest_ucs_over_ts = 0.0, nearest_nu = 0.0;
 };
 Reachability check_envelope(const Rock& rock, const Envelope& envelope);
+
+// The relations a rock's calibration inverts: with a Brazilian TS target (Rock::ts_test), the
+// BTS/t relation stands in TS/t's place. Throws std::invalid_argument when the relations have
+// none.
+regress::Relations relations_for(const regress::Relations& relations, solver::LabTestKind ts_test);
 
 struct CalibrationRequest {
   Rock rock;

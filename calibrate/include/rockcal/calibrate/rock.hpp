@@ -8,13 +8,18 @@
 #include <string>
 
 #include "rockcal/regress/inversion.hpp"
+#include "rockcal/solver/lab_tests.hpp"
 
 namespace rockcal::calibrate {
 
 struct Rock {
   std::string name, source;
-  // 2D UCS [MPa], direct-tension TS [MPa], E [GPa], nu: what the numerical tests must reproduce.
+  // 2D UCS [MPa], TS [MPa], E [GPa], nu: what the numerical tests must reproduce.
   regress::MacroProperties target;
+  // The test that measures the TS target: direct tension, or the Brazilian test (BTS; a rock
+  // file's target.ts_test = "brazilian"). The calibration runs that test and inverts its
+  // relation (TS/t or BTS/t).
+  solver::LabTestKind ts_test = solver::LabTestKind::kDirectTension;
   // Lab Mohr-Coulomb parameters when known; informative (reported beside the calibration).
   std::optional<double> cohesion_MPa, friction_angle_deg;
   // Fixed before calibration (thesis: phi_b from the rock's friction angle; mu, N_r Table 3.3).

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "rockcal/calibrate/lab_values.hpp"
 #include "rockcal/calibrate/scene.hpp"
 
 namespace rockcal::calibrate {
@@ -26,9 +27,12 @@ struct StudyPoint {
 struct StudyRow {
   std::size_t point = 0;
   std::uint64_t seed = 0;
-  std::string ucs_status, tension_status;
-  std::optional<double> ucs_MPa, ts_MPa, E_GPa, nu;  // absent unless the run is a lab value
-  // What the realisation cost: both tests' wall times plus their specimens' genesis, as stored
+  // Each test the study ran on this realisation, in its order, with its stored status.
+  std::vector<std::pair<solver::LabTestKind, std::string>> statuses;
+  LabValues values;  // UCS, TS, E, nu (kProperties): absent unless its run is a lab value
+  // The Brazilian test's BTS, when the study ran it and the disc split along its diameter.
+  std::optional<double> bts_MPa;
+  // What the realisation cost: its tests' wall times plus their specimens' genesis, as stored
   // (a reused run counts the time it took when it was computed).
   double wall_seconds = 0.0;
 };
@@ -71,10 +75,11 @@ struct DesignRanges {
 std::vector<StudyPoint> design_points(const Scene& base, int count, std::uint64_t design_seed,
                                       const DesignRanges& ranges = {});
 
-// Runs every point on seeds 1..realisations (UCS + direct tension), stored in `store_path` (empty:
-// no store) under the study `name`. Progress line unless quiet.
+// Runs every point on seeds 1..realisations (the tests: by default UCS and direct tension, the
+// tests of the four properties), stored in `store_path` (empty: no store) under the study `name`.
+// Progress line unless quiet.
 std::vector<StudyRow> run_study(const std::string& name, const std::vector<StudyPoint>& points,
                                 int realisations, const std::string& store_path, int workers,
-                                bool quiet);
+                                bool quiet, const BatchTests& tests = property_tests());
 
 }  // namespace rockcal::calibrate

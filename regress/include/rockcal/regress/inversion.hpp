@@ -29,11 +29,30 @@ struct DesignBox {
 };
 
 // nu = f(k*), E/E* = f(k*), TS/t = f(k*), UCS/c = f(k*, tan phi_b, E*/c, t/c); thesis units
-// inside the relations: E* in GPa, c and t in MPa.
+// inside the relations: E* in GPa, c and t in MPa. `tensile` is direct tension's; `brazilian`
+// (BTS/t = f(k*), empty model when a file has none: the thesis fitted none) is the Brazilian
+// test's, which a calibration against a BTS target inverts in tensile's place.
 struct Relations {
-  Relation poisson, modulus, tensile, ucs;
+  Relation poisson, modulus, tensile, ucs, brazilian;
   std::string source;
   DesignBox design;
+};
+
+// The relations by their table in a coefficients file, in file order: what the reader, the
+// writer and `rockcal regress` loop over.
+struct RelationInfo {
+  const char* table;   // poisson, modulus, tensile, ucs, brazilian
+  const char* y_name;  // what it predicts: nu, E/E*, TS/t, UCS/c, BTS/t
+  const char* model;   // the model `rockcal regress` fits
+  Relation Relations::*member;
+  bool required;  // every coefficients file holds it (brazilian only where a study ran discs)
+};
+inline constexpr RelationInfo kRelationTables[] = {
+    {"poisson", "nu", "log_linear", &Relations::poisson, true},
+    {"modulus", "E/E*", "log_linear", &Relations::modulus, true},
+    {"tensile", "TS/t", "log_linear", &Relations::tensile, true},
+    {"ucs", "UCS/c", "thesis_ucs", &Relations::ucs, true},
+    {"brazilian", "BTS/t", "log_linear", &Relations::brazilian, false},
 };
 
 // The thesis' paper coefficients (eq. 3.15, 3.17, 3.19, 3.20), as shipped in data/.

@@ -117,6 +117,11 @@ struct LoadingOptions {
   // V [m/s] of each Brazilian platen; ignored when strain_rate > 0. A disc peaks at a strain like
   // direct tension's, and at 0.02 m/s coal's disc fails the quasi-static check (R 0.12 > 0.1).
   double brazilian_velocity = 0.005;
+  // 2 alpha [rad]: each Brazilian platen touches, at zero force, every rim grain within alpha of
+  // the loaded diameter, as ISRM's curved jaws do over ~10 deg at failure (a flattened disc, Wang
+  // et al. 2004). A flat platen on the outermost grain alone lets a frictionless disc roll under
+  // an off-axis couple and crushes the rim first (docs/brazilian.md). 0: the outermost grain only.
+  double brazilian_arc = 10.0 * 3.14159265358979323846 / 180.0;
   // sigma_3 [Pa] the biaxial test's side walls hold (servo-controlled, biaxial_test.cpp).
   double confining_stress = 0.0;
   double strain_rate = 0.0;    // [1/s] total; each platen/grip moves at strain_rate*l/2
