@@ -150,30 +150,23 @@ int execute(const SweepArgs& a) {
   for (double wd : a.w_over_d)
     if (!(wd >= 2 && wd <= 500))
       throw InputError(fmt::format("--w-over-d: {} is outside the allowed range [2, 500]", wd));
-  const calibrate::DesignRanges ranges = design_ranges(a.ranges);  // parsed once, refused first
-  const calibrate::BatchTests tests = study_tests(a.tests);
-  Scene base = a.scene.empty() ? calibrate::sensitivity_base() : read_scene(a.scene);
-  // Default sizes: the thesis' w/d 45 costs ~40 s per UCS test; w/d 20 keeps a sweep in minutes.
-  base.specimen.width_over_d = a.width_over_d.value_or(a.kind == "resolution" ? 45.0 : 20.0);
-  std::vector<StudyPoint> points;
-  int realisations = a.realisations;
-  if (a.kind == "sensitivity") {
-    points = calibrate::sensitivity_points(base);
-    if (!realisations) realisations = 3;
-  } else if (a.kind == "resolution") {
-    points = calibrate::resolution_points(base, a.w_over_d);
-    if (!realisations) realisations = 5;
-  } else if (a.kind == "elements") {
-    points = calibrate::element_points(base);
-    if (!realisations) realisations = 3;
-  } else {
-    points = calibrate::design_points(base, a.count, a.design_seed, ranges);
-    if (!realisations) realisations = 1;
-  }
-  for (StudyPoint& p : points) {
-    p.scene.source = "sweep " + a.kind;
-    validate_scene(p.scene);
-  }
+  calibrate::SweepSpec spec;
+  spec.kind = a.kind;
+  spec.width_over_d = a.width_over_d;
+  spec.realisations = a.realisations;
+  spec.count = a.count;
+  spec.design_seed = a.design_seed;
+  spec.ranges = design_ranges(a.ranges);  // parsed once, refused first
+  spec.w_over_d = a.w_over_d;
+  spec.tests = study_tests(a.tests);
+  if (!a.scene.empty()) spec.scene_label = scene_label(a.scene);
+  const calibrate::SweepPlan plan = calibrate::plan_sweep(
+      spec, a.scene.empty() ? calibrate::sensitivity_base() : read_scene(a.scene));
+  const std::vector<StudyPoint>& points = plan.points;
+  const int realisations = plan.realisations;
+  const calibrate::BatchTests& tests = spec.tests;
+  const std::string& name = plan.name;
+  for (const StudyPoint& p : points) validate_scene(p.scene);
   const std::string out = a.out.empty() ? "out/sweep_" + a.kind : a.out;
   // Under mpirun every rank got here with the same validated input; rank 0 alone writes files and
   // the store, the others only compute runs (calibrate/cluster.hpp).
@@ -182,17 +175,6 @@ int execute(const SweepArgs& a) {
   if (cluster.coordinator()) check_output_dir("--out", out);
   const std::string store_path = a.store_path();
   const int workers = a.workers();
-  std::string name =
-      fmt::format("sweep/{}/wd{:g}/R{}", a.kind, base.specimen.width_over_d, realisations);
-  if (a.kind == "design")
-    name += fmt::format("/n{}/seed{}", a.count, a.design_seed) + ranges.name_suffix();
-  if (a.kind == "resolution") name += fmt::format("/wd{:g}", fmt::join(a.w_over_d, "-"));
-  // The tests are part of the name when they are not the default pair: a study is one set of runs.
-  if (tests != calibrate::property_tests()) {
-    name += "/tests";
-    for (solver::LabTestKind t : tests) name += std::string("_") + solver::lab_test(t).name;
-  }
-  if (!a.scene.empty()) name += "/" + scene_label(a.scene);
   const std::vector<StudyRow> rows =
       calibrate::run_study(name, points, realisations, store_path, workers, a.no_progress, tests);
   if (!cluster.coordinator()) return 0;

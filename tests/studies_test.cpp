@@ -35,5 +35,34 @@ TEST(Studies, SensitivitySweepIsTheThesisAtItsBaseAndFollowsAnotherScene) {
   EXPECT_TRUE(std::isnan(resolution_points(other, {20.0}).front().base_value));
 }
 
+TEST(Studies, ASweepIsNamedByWhatSetsItsRunsApart) {
+  SweepSpec spec;
+  spec.kind = "design";
+  spec.width_over_d = 45.0;
+  spec.scene_label = "data/scenes/design_base.toml";
+  // The shipped relations' design keeps the name it was stored under.
+  const SweepPlan shipped = plan_sweep(spec, sensitivity_base());
+  EXPECT_EQ(shipped.name, "sweep/design/wd45/R1/n85/seed1/data/scenes/design_base.toml");
+  EXPECT_EQ(shipped.points.size(), 85u);
+  EXPECT_EQ(shipped.points.front().scene.specimen.width_over_d, 45.0);
+  EXPECT_EQ(shipped.realisations, 1);
+  spec.ranges.c_over_t.low = 2.0;
+  spec.tests = {solver::LabTestKind::kBrazilian};
+  EXPECT_EQ(plan_sweep(spec, sensitivity_base()).name,
+            "sweep/design/wd45/R1/n85/seed1/c_over_t2-20/tests_brazilian/"
+            "data/scenes/design_base.toml");
+  SweepSpec sweep;
+  sweep.kind = "sensitivity";
+  const SweepPlan sensitivity = plan_sweep(sweep, sensitivity_base());
+  EXPECT_EQ(sensitivity.name, "sweep/sensitivity/wd20/R3");
+  EXPECT_EQ(sensitivity.points.front().scene.source, "sweep sensitivity");
+  sweep.kind = "resolution";
+  sweep.w_over_d = {10, 20};
+  sweep.realisations = 2;
+  EXPECT_EQ(plan_sweep(sweep, sensitivity_base()).name, "sweep/resolution/wd45/R2/wd10-20");
+  sweep.kind = "cost";
+  EXPECT_THROW(plan_sweep(sweep, sensitivity_base()), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace rockcal::calibrate

@@ -89,7 +89,7 @@ Verification run_batch_at(const CalibrationRequest& req, const regress::MicroPar
   const std::vector<SceneRuns> done =
       run_batch(scenes, req.store_path, req.workers, label, !req.progress, study, tests);
   std::array<std::vector<double>, 4> values;
-  std::string failures;
+  std::string failures, invalid;
   std::vector<double> seconds(solver::lab_tests().size(), 0.0);
   std::vector<int> timed(solver::lab_tests().size(), 0);
   double genesis = 0.0;
@@ -110,7 +110,14 @@ Verification run_batch_at(const CalibrationRequest& req, const regress::MicroPar
     }
     const LabValues measured = lab_values(done[j].runs, properties);
     for (int k = 0; k < 4; ++k) {
-      if (!measured[k]) continue;
+      if (!measured[k]) {
+        // A run that is a lab value yet does not measure its property: a disc that did not split
+        // along its diameter. It is no specimen of the estimate; the batch says so.
+        const LabRun* run = find_run(done[j], properties[k].test);
+        if (run && is_lab_value(run->record.status) && properties[k].valid_when)
+          invalid += fmt::format("{}seed {}", invalid.empty() ? "" : ", ", v.seeds[j]);
+        continue;
+      }
       values[k].push_back(*measured[k]);
       observations[k].push_back({predicted[k], *measured[k], batch});
     }
@@ -118,6 +125,9 @@ Verification run_batch_at(const CalibrationRequest& req, const regress::MicroPar
   const auto target = as_array(req.rock.target);
   v.complete = failures.empty();
   v.message = failures;
+  if (!invalid.empty())
+    v.message += fmt::format("{}no {} from {} ({} is not 1)", v.message.empty() ? "" : "; ",
+                             properties[1].name, invalid, properties[1].valid_when);
   for (int k = 0; k < 4; ++k) {
     v.properties[k] = property_stats(target[k], values[k]);
     v.largest_error = std::max(v.largest_error, std::fabs(v.properties[k].relative_error));
@@ -327,6 +337,8 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
   };
   const Rock& rock = req.rock;
   const regress::Relations relations = relations_for(req.relations, rock.ts_test);
+  const char* tensile = rock.ts_test == solver::LabTestKind::kBrazilian ? "Brazilian" : "tension";
+  const Properties properties = calibrated_properties(rock.ts_test);  // their names in messages
   CalibrationReport rep;
   // 0 + 1: the relations' proposal, and whether they can reach the targets at all.
   rep.envelope = check_envelope(rock, req.envelope);
@@ -462,11 +474,12 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
         plan = rec.estimate.within ? BatchPlan{std::max(minimum.ucs, wanted.ucs / 2),
                                                std::max(minimum.tension, wanted.tension / 2)}
                                    : minimum;
-        rec.decision = fmt::format("correct the proposal; next batch {} UCS, {} tension", plan.ucs,
-                                   plan.tension);
+        rec.decision = fmt::format("correct the proposal; next batch {} UCS, {} {}", plan.ucs,
+                                   plan.tension, tensile);
       } else {
         plan = wanted;
-        rec.decision = fmt::format("add specimens ({} UCS, {} tension)", plan.ucs, plan.tension);
+        rec.decision =
+            fmt::format("add specimens ({} UCS, {} {})", plan.ucs, plan.tension, tensile);
       }
     }
     rep.history.push_back(rec);
@@ -527,20 +540,20 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
         "estimate {:+.2f} %, 95 % interval {} on {} specimens", 100 * accepted.relative_error[k],
         relative_interval_text(e.ci_low, e.ci_high, target[k], e.specimens), e.specimens);
   };
-  const std::string spent = fmt::format("{} UCS and {} tension tests in {} batch(es)",
-                                        rep.ucs_tests, rep.tension_tests, rep.history.size());
+  const std::string spent = fmt::format("{} UCS and {} {} tests in {} batch(es)", rep.ucs_tests,
+                                        rep.tension_tests, tensile, rep.history.size());
   if (!accepted.within) {
     rep.status = CalibrationStatus::kToleranceNotMet;
     rep.message = fmt::format(
         "{} missed: {} (tolerance {:g} %) within the budget of {} runs / {:g} "
         "min; {}",
-        kProperties[worst].name, interval(worst), 100 * tol[worst], rock.budget_runs,
+        properties[worst].name, interval(worst), 100 * tol[worst], rock.budget_runs,
         rock.budget_minutes, spent);
   } else if (correction_pending) {
     std::string intervals;
     for (int k = 0; k < 4; ++k)
       intervals +=
-          fmt::format("{}{} {}", intervals.empty() ? "" : "; ", kProperties[k].name, interval(k));
+          fmt::format("{}{} {}", intervals.empty() ? "" : "; ", properties[k].name, interval(k));
     rep.status = CalibrationStatus::kNotPinnedDown;
     rep.message = fmt::format(
         "the budget ({} runs / {:g} min) ended after {}, right after the estimate called for a "
@@ -552,8 +565,7 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
     std::string which;
     for (int k = 0; k < 4; ++k)
       if (!accepted.pinned[k])
-        which +=
-            fmt::format("{}{} {}", which.empty() ? "" : "; ", kProperties[k].name, interval(k));
+        which += fmt::format("{}{} {}", which.empty() ? "" : "; ", properties[k].name, interval(k));
     rep.status = CalibrationStatus::kNotPinnedDown;
     rep.message = fmt::format(
         "every estimate is within {}, but not every 95 % interval is inside it: {}; the "

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 
 #include "rockcal/calibrate/lab_values.hpp"
 #include "rockcal/calibrate/run_cache.hpp"
@@ -130,6 +131,44 @@ std::vector<StudyPoint> design_points(const Scene& base, int count, std::uint64_
     points.push_back(p);
   }
   return points;
+}
+
+SweepPlan plan_sweep(const SweepSpec& spec, Scene base) {
+  // Default sizes: the thesis' w/d 45 costs ~40 s per UCS test; w/d 20 keeps a sweep in minutes.
+  const bool resolution = spec.kind == "resolution";
+  base.specimen.width_over_d = spec.width_over_d.value_or(resolution ? 45.0 : 20.0);
+  SweepPlan plan;
+  int default_realisations = 1;
+  if (spec.kind == "sensitivity") {
+    plan.points = sensitivity_points(base);
+    default_realisations = 3;
+  } else if (resolution) {
+    plan.points = resolution_points(base, spec.w_over_d);
+    default_realisations = 5;
+  } else if (spec.kind == "elements") {
+    plan.points = element_points(base);
+    default_realisations = 3;
+  } else if (spec.kind == "design") {
+    plan.points = design_points(base, spec.count, spec.design_seed, spec.ranges);
+  } else {
+    throw std::invalid_argument("unknown sweep " + spec.kind);
+  }
+  for (StudyPoint& p : plan.points) p.scene.source = "sweep " + spec.kind;
+  plan.realisations = spec.realisations > 0 ? spec.realisations : default_realisations;
+  plan.name =
+      fmt::format("sweep/{}/wd{:g}/R{}", spec.kind, base.specimen.width_over_d, plan.realisations);
+  if (spec.kind == "design")
+    plan.name +=
+        fmt::format("/n{}/seed{}", spec.count, spec.design_seed) + spec.ranges.name_suffix();
+  if (resolution) plan.name += fmt::format("/wd{:g}", fmt::join(spec.w_over_d, "-"));
+  // The tests are part of the name when they are not the default pair: a study is one set of runs.
+  if (spec.tests != property_tests()) {
+    plan.name += "/tests";
+    for (solver::LabTestKind t : spec.tests)
+      plan.name += std::string("_") + solver::lab_test(t).name;
+  }
+  if (!spec.scene_label.empty()) plan.name += "/" + spec.scene_label;
+  return plan;
 }
 
 std::vector<StudyRow> run_study(const std::string& name, const std::vector<StudyPoint>& points,

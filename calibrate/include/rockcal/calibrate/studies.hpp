@@ -75,6 +75,31 @@ struct DesignRanges {
 std::vector<StudyPoint> design_points(const Scene& base, int count, std::uint64_t design_seed,
                                       const DesignRanges& ranges = {});
 
+// A sweep (`rockcal sweep KIND`): which study it is, its points and the name its runs are stored
+// under, decided here so that every front end names one sweep alike.
+struct SweepSpec {
+  std::string kind;                    // sensitivity, resolution, elements, design
+  std::optional<double> width_over_d;  // default: 45 for resolution's base, else 20
+  int realisations = 0;                // 0: the kind's default (3, 5, 3, 1)
+  int count = 85;                      // design points
+  std::uint64_t design_seed = 1;
+  DesignRanges ranges;
+  std::vector<double> w_over_d = {5, 10, 15, 20, 30, 45, 60};  // resolution
+  BatchTests tests = property_tests();
+  std::string scene_label;  // the scene file that set the base, as named in the study; empty: none
+};
+struct SweepPlan {
+  std::vector<StudyPoint> points;
+  int realisations = 0;
+  // "sweep/KIND/wdW/RN", then what sets two sweeps of one kind apart: the design's count, seed
+  // and box ("/n85/seed1/c_over_t2-20"), resolution's w/d list, tests other than UCS and direct
+  // tension ("/tests_brazilian"), the scene.
+  std::string name;
+};
+// The plan of a sweep around `base` (its w/d is set from the spec). Throws std::invalid_argument
+// for an unknown kind.
+SweepPlan plan_sweep(const SweepSpec& spec, Scene base);
+
 // Runs every point on seeds 1..realisations (the tests: by default UCS and direct tension, the
 // tests of the four properties), stored in `store_path` (empty: no store) under the study `name`.
 // Progress line unless quiet.
