@@ -34,10 +34,6 @@ struct CalibrateArgs : BatchFlags {
   std::optional<int> realisations, budget_runs;
 };
 
-void check(bool ok, const std::string& message) {
-  if (!ok) throw InputError(message);
-}
-
 std::string seed_range(const std::vector<std::uint64_t>& seeds) {
   if (seeds.empty()) return "none";
   const auto [lo, hi] = std::minmax_element(seeds.begin(), seeds.end());
@@ -102,30 +98,9 @@ int execute(const CalibrateArgs& a) {
   calibrate::CalibrationRequest req;
   req.rock = read_rock(a.rock);
   calibrate::Rock& rock = req.rock;
-  if (a.tol) {
-    check(*a.tol >= 1e-4 && *a.tol <= 0.5,
-          fmt::format("--tol = {} is outside the allowed range [0.0001, 0.5]", *a.tol));
-    rock.tolerance = *a.tol;
-  }
-  if (a.ucs_tol) {
-    check(*a.ucs_tol >= 1e-4 && *a.ucs_tol <= 0.5,
-          fmt::format("--ucs-tol = {} is outside the allowed range [0.0001, 0.5]", *a.ucs_tol));
-    rock.ucs_tolerance = *a.ucs_tol;
-  }
-  // --realisations, --budget-runs and --threads are range-checked as text (integer_in).
-  if (a.realisations) rock.realisations = *a.realisations;
-  if (a.budget_runs) rock.budget_runs = *a.budget_runs;
-  if (a.budget_minutes) {
-    check(*a.budget_minutes > 0 && *a.budget_minutes <= 1e5,
-          fmt::format("--budget-minutes = {} is outside the allowed range (0, 100000]",
-                      *a.budget_minutes));
-    rock.budget_minutes = *a.budget_minutes;
-  }
-  if (a.width_over_d) {
-    check(*a.width_over_d >= 2 && *a.width_over_d <= 500,
-          fmt::format("--wd = {} is outside the allowed range [2, 500]", *a.width_over_d));
-    rock.width_over_d = *a.width_over_d;
-  }
+  // The flags that override the rock file's keys, in those keys' ranges.
+  apply_rock_flags(
+      rock, {a.tol, a.ucs_tol, a.budget_minutes, a.width_over_d, a.realisations, a.budget_runs});
   // --coefficients, else the rock file's calibration.coefficients, else the built-in relations.
   const std::string coefficients = a.coefficients.empty() ? rock.coefficients : a.coefficients;
   req.relations = coefficients.empty() ? default_relations() : read_relations(coefficients);

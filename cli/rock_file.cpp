@@ -109,6 +109,22 @@ Field text(std::string& target, bool required = false) {
           required};
 }
 
+// The ranges of the keys `rockcal calibrate` flags override, read by the file and the flags alike.
+struct Range {
+  const char* bounds;  // "()", "(]", "[)" or "[]"
+  double lo, hi;
+};
+constexpr Range kTolerance{"[]", 1e-4, 0.5}, kBudgetMinutes{"(]", 0, 1e5},
+    kWidthOverD{"[]", 2, 500};
+constexpr int kRealisationsMax = 100, kBudgetRunsMin = 2, kBudgetRunsMax = 100000;
+
+Field number(double& target, const Range& r, bool required = false) {
+  return number(target, r.bounds, r.lo, r.hi, required);
+}
+Field optional_number(std::optional<double>& target, const Range& r) {
+  return optional_number(target, r.bounds, r.lo, r.hi);
+}
+
 void read_table(const toml::table& root, const std::string& path, const std::string& name,
                 const std::map<std::string, Field>& fields, bool required) {
   const toml::node* node = root.get(name);
@@ -186,7 +202,7 @@ calibrate::Rock read_rock(const std::string& path) {
   read_table(root, path, "structure",
              {{"width_mm", number(r.width_mm, "(]", 0, 1e5)},
               {"height_mm", number(r.height_mm, "(]", 0, 1e5)},
-              {"width_over_d", number(r.width_over_d, "[]", 2, 500)},
+              {"width_over_d", number(r.width_over_d, kWidthOverD)},
               {"radius_ratio", number(r.radius_ratio, "[]", 1, 10)},
               {"porosity", number(r.porosity, "()", 0, 0.5)}},
              false);
@@ -203,12 +219,12 @@ calibrate::Rock read_rock(const std::string& path) {
         path, r.width_mm, r.height_mm));
   r.first_seed = calibrate::rock_first_seed(r.name);
   read_table(root, path, "calibration",
-             {{"tolerance", number(r.tolerance, "[]", 1e-4, 0.5)},
-              {"ucs_tolerance", optional_number(r.ucs_tolerance, "[]", 1e-4, 0.5)},
-              {"realisations", integer_or_auto(r.realisations, 1, 100)},
+             {{"tolerance", number(r.tolerance, kTolerance)},
+              {"ucs_tolerance", optional_number(r.ucs_tolerance, kTolerance)},
+              {"realisations", integer_or_auto(r.realisations, 1, kRealisationsMax)},
               {"tension_per_ucs", integer(r.tension_per_ucs, 1, 50)},
-              {"budget_runs", integer(r.budget_runs, 2, 100000)},
-              {"budget_minutes", number(r.budget_minutes, "(]", 0, 1e5)},
+              {"budget_runs", integer(r.budget_runs, kBudgetRunsMin, kBudgetRunsMax)},
+              {"budget_minutes", number(r.budget_minutes, kBudgetMinutes)},
               {"first_seed", seed(r.first_seed)},
               {"coefficients", text(r.coefficients)}},
              false);
@@ -225,6 +241,23 @@ calibrate::Rock read_rock(const std::string& path) {
     r.coefficients = file.lexically_normal().string();
   }
   return r;
+}
+
+void apply_rock_flags(calibrate::Rock& rock, const RockFlags& f) {
+  // The flag's value as a TOML node, read by the key's own field: one range, one message.
+  const auto set = [](const std::optional<double>& v, const char* flag, const Field& field) {
+    if (v) field.read(toml::value<double>(*v), flag);
+  };
+  set(f.tol, "--tol", number(rock.tolerance, kTolerance));
+  set(f.ucs_tol, "--ucs-tol", optional_number(rock.ucs_tolerance, kTolerance));
+  set(f.budget_minutes, "--budget-minutes", number(rock.budget_minutes, kBudgetMinutes));
+  set(f.width_over_d, "--wd", number(rock.width_over_d, kWidthOverD));
+  if (f.realisations)
+    integer(rock.realisations, 1, kRealisationsMax)
+        .read(toml::value<std::int64_t>(*f.realisations), "--realisations");
+  if (f.budget_runs)
+    integer(rock.budget_runs, kBudgetRunsMin, kBudgetRunsMax)
+        .read(toml::value<std::int64_t>(*f.budget_runs), "--budget-runs");
 }
 
 }  // namespace rockcal::cli

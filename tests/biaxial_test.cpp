@@ -34,6 +34,9 @@ TEST(Biaxial, ServoHoldsSigma3WithinOnePercentUpToThePeak) {
   ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
   EXPECT_LT(extra(r, "sigma3_max_deviation"), 0.01) << r.message;
   EXPECT_NEAR(extra(r, "sigma3_MPa"), 5.0, 0.05);
+  EXPECT_EQ(extra(r, "isotropic_stage_held"), 1.0);  // all four walls at sigma_3 before loading
+  EXPECT_GT(extra(r, "isotropic_stage_steps"), 0.0);
+  EXPECT_EQ(r.message.find("isotropic stage"), std::string::npos) << r.message;
   // Confinement strengthens: Mohr-Coulomb puts sigma_1 near UCS + q sigma_3, q > 1.
   SpecimenOptions o;
   o.width_over_d = 20;

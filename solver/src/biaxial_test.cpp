@@ -60,6 +60,7 @@ class BiaxialTest final : public LabProtocol {
         steady = held ? steady + 1 : 0;
       }
       stage_steps_ = w.step_count;
+      stage_held_ = steady >= 3;
     }
     w.walls[0].velocity = velocity_;
     w.walls[1].velocity = -velocity_;
@@ -110,6 +111,18 @@ class BiaxialTest final : public LabProtocol {
                     100 * deviation_at_peak_, sigma3_ / 1e6);
       res.message = text;
     }
+    if (!stage_held_) {
+      // The loading went on (the side walls' servo keeps working, and the deviation at the peak
+      // above says whether sigma_3 was held where it counts), but the start was not isotropic.
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "%sthe isotropic stage did not hold every wall within %.0f %% of %.4g MPa in "
+                    "%ld steps; axial loading started from an unequal confinement",
+                    res.message.empty() ? "" : "; ", 100 * kStageTolerance, sigma3_ / 1e6,
+                    kStageStepLimit);
+      res.message += text;
+    }
+    res.extra_results.push_back({"isotropic_stage_held", stage_held_ ? 1.0 : 0.0});
   }
 
  private:
@@ -150,6 +163,7 @@ class BiaxialTest final : public LabProtocol {
   double sigma3_ = 0.0, velocity_ = 0.0, width0_ = 0.0, length0_ = 0.0;
   double peak_axial_ = 0.0, max_deviation_ = 0.0, deviation_at_peak_ = 0.0, sigma3_at_peak_ = 0.0;
   long stage_steps_ = 0, first_step_ = -1;
+  bool stage_held_ = true;  // the isotropic stage reached sigma_3 (or there was none)
   double integral_[4] = {0, 0, 0, 0};
   struct Sample {
     double sigma3;
