@@ -20,6 +20,7 @@
 #include "plot.hpp"
 #include "regress_files.hpp"
 #include "rock_file.hpp"
+#include "rockcal/calibrate/calibration.hpp"
 #include "rockcal/calibrate/run_cache.hpp"
 #include "rockcal/db/run_store.hpp"
 #include "rockcal/regress/fit.hpp"
@@ -224,15 +225,19 @@ void run_invert(const InvertArgs& a) {
       throw InputError("--targets: " + kv[0] + " must be a positive finite number");
     if (kv[0] == "ucs")
       rock.target.ucs_MPa = v;
-    else if (kv[0] == "ts")
+    else if (kv[0] == "ts" || kv[0] == "bts") {
+      if (given.count("ts") && given.count("bts"))
+        throw InputError("--targets: give ts (direct tension) or bts (Brazilian), not both");
       rock.target.ts_MPa = v;
-    else if (kv[0] == "E")
+      rock.ts_test =
+          kv[0] == "bts" ? solver::LabTestKind::kBrazilian : solver::LabTestKind::kDirectTension;
+    } else if (kv[0] == "E")
       rock.target.E_GPa = v;
     else if (kv[0] == "nu")
       rock.target.nu = v;
     else
       throw InputError("--targets: unknown property \"" + kv[0] +
-                       "\" (ucs [MPa], ts [MPa], E [GPa], nu)");
+                       "\" (ucs [MPa], ts or bts [MPa], E [GPa], nu)");
     have_target = true;
   }
   if (!have_target) throw InputError("give --rock FILE or --targets ucs=..,ts=..,E=..,nu=..");
@@ -243,8 +248,17 @@ void run_invert(const InvertArgs& a) {
   const double phi = a.phi_b ? *a.phi_b : rock.phi_b_deg;
   if (!(phi >= 0 && phi < 90))
     throw InputError(fmt::format("--phi-b = {} is outside the allowed range [0, 90) deg", phi));
-  const regress::Relations rel =
+  const regress::Relations given_relations =
       a.coefficients.empty() ? default_relations() : read_relations(a.coefficients);
+  // A BTS target (a rock's ts_test = "brazilian", or --targets bts=): the BTS/t relation inverts.
+  regress::Relations rel;
+  try {
+    rel = calibrate::relations_for(given_relations, rock.ts_test);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string(e.what()) +
+                     ": a BTS target needs a coefficients file with a [brazilian] table");
+  }
+  const bool bts = rock.ts_test == solver::LabTestKind::kBrazilian;
   const regress::InversionResult r = a.method == "sequential"
                                          ? regress::invert_sequential(rel, t, phi)
                                          : regress::invert_nlopt(rel, t, phi);
@@ -252,6 +266,7 @@ void run_invert(const InvertArgs& a) {
     nlohmann::json j{{"rock", rock.name},
                      {"method", r.method},
                      {"relations", rel.source},
+                     {"ts_test", solver::lab_test(rock.ts_test).name},
                      {"status", r.status},
                      {"phi_b_deg", phi},
                      {"k_star", r.micro.k_star},
@@ -277,9 +292,9 @@ void run_invert(const InvertArgs& a) {
         "  k* = {:.4f}   E* = {:.3f} GPa   t = {:.3f} MPa   c = {:.3f} MPa   [{}]\n",
         r.micro.k_star, r.micro.E_star_GPa, r.micro.t_MPa, r.micro.c_MPa, r.status);
     std::cout << fmt::format(
-        "  predicted UCS {:.2f} MPa ({:+.2f} %), TS {:.3f} MPa ({:+.2f} %), E {:.2f} GPa "
+        "  predicted UCS {:.2f} MPa ({:+.2f} %), {} {:.3f} MPa ({:+.2f} %), E {:.2f} GPa "
         "({:+.2f} %), nu {:.3f} ({:+.2f} %)\n",
-        r.predicted.ucs_MPa, 100 * r.relative_error[0], r.predicted.ts_MPa,
+        r.predicted.ucs_MPa, 100 * r.relative_error[0], bts ? "BTS" : "TS", r.predicted.ts_MPa,
         100 * r.relative_error[1], r.predicted.E_GPa, 100 * r.relative_error[2], r.predicted.nu,
         100 * r.relative_error[3]);
     if (!r.message.empty()) std::cout << "  " << r.message << "\n";

@@ -210,6 +210,8 @@ const Refusal kCases[] = {
   {"calibrate_rock_unknown_key", "calibrate --rock {in} --out {out}", "unknown key rock.colour", "[rock]\nname = \"r\"\ncolour = \"grey\"\n"},
   {"calibrate_rock_unknown_table", "calibrate --rock {in} --out {out}", "unknown table [solver]", ROCK_HEAD ROCK_TARGETS "[solver]\nx = 1\n"},
   {"calibrate_rock_wrong_type", "calibrate --rock {in} --out {out}", "target.E_GPa must be a number", ROCK_HEAD "ucs_MPa = 100.0\nts_MPa = 10.0\nE_GPa = \"30\"\nnu = 0.25\n"},
+  {"invert_bts_without_relation", "invert --targets ucs=200,bts=9.3,E=69,nu=0.26 --coefficients {data}/coefficients/paper.toml", "have no BTS/t relation ([brazilian]): a BTS target needs a coefficients file with a [brazilian] table"},
+  {"invert_ts_and_bts", "invert --targets ucs=200,ts=9.3,bts=9.3,E=69,nu=0.26", "give ts (direct tension) or bts (Brazilian), not both"},
   {"calibrate_rock_ts_test", "calibrate --rock {in} --out {out}", "target.ts_test = \"splitting\" is not a tensile test (allowed: \"direct_tension\", the default, or \"brazilian\"", ROCK_HEAD ROCK_TARGETS "ts_test = \"splitting\"\n"},
   {"calibrate_rock_brazilian_without_relation", "calibrate --rock {in} --coefficients {data}/coefficients/paper.toml --out {out}", "target.ts_test = \"brazilian\" needs a BTS/t relation", ROCK_HEAD ROCK_TARGETS "ts_test = \"brazilian\"\n"},
   {"calibrate_rock_realisations", "calibrate --rock {in} --out {out}", "calibration.realisations = 0", ROCK_HEAD ROCK_TARGETS "[calibration]\nrealisations = 0\n"},
