@@ -191,13 +191,23 @@ int execute(const SweepArgs& a) {
                         {"mpi_ranks", cluster.size()}};
   {
     OutputFile csv(out + "/" + a.kind + "_summary.csv");
+    const bool discs =
+        std::find(tests.begin(), tests.end(), solver::LabTestKind::kBrazilian) != tests.end();
+    std::vector<std::vector<double>> bts(points.size());
+    for (const StudyRow& r : rows)
+      if (r.bts_MPa) bts[r.point].push_back(*r.bts_MPa);
     for (const auto& [n, _] : points.front().parameters) csv << n << ',';
     csv << "UCS_MPa_mean,UCS_MPa_cov,TS_MPa_mean,TS_MPa_cov,E_GPa_mean,E_GPa_cov,nu_mean,nu_cov,"
-           "realisations\n";
+        << (discs ? "BTS_MPa_mean,BTS_MPa_cov," : "") << "realisations\n";
     for (std::size_t i = 0; i < points.size(); ++i) {
       for (const auto& [_, v] : points[i].parameters) csv << v << ',';
       for (int k = 0; k < 4; ++k) csv << summary[i][k].mean << ',' << summary[i][k].cov << ',';
-      csv << summary[i][0].n << '\n';
+      if (discs) {
+        const Summary b = summarise(bts[i]);
+        csv << b.mean << ',' << b.cov << ',';
+      }
+      // Realisations that gave a lab value (of any of the tests).
+      csv << std::max({summary[i][0].n, summary[i][1].n, int(bts[i].size())}) << '\n';
     }
   }
   if (a.kind == "sensitivity") {
