@@ -111,6 +111,17 @@ TEST(Brazilian, EachPlatenSeatsOnTheRimGrainsOfItsLoadingArc) {
   }
 }
 
+TEST(Brazilian, TheTestEndsWhenTheDiscHasSplitOpen) {
+  // An elastic disc's horizontal diameter grows by ~0.15-0.2 of the platens' approach; a split
+  // opens it past half of it (coal, w/d 45, seed 2: 0.19 before the split, 0.54 2000 steps after).
+  const auto brazilian = detail::make_brazilian_protocol();
+  EXPECT_FALSE(brazilian->failed({1e-3, 1e6, 0.19e-3}));
+  EXPECT_TRUE(brazilian->failed({1e-3, 1e6, 0.54e-3}));
+  EXPECT_FALSE(brazilian->failed({0.0, 0.0, 0.0}));  // before loading
+  // The other tests end on their stress alone.
+  EXPECT_FALSE(detail::make_ucs_protocol()->failed({1e-3, 1e6, 5e-3}));
+}
+
 TEST(Brazilian, ElasticStageCarriesTheClosedFormStressesOfADisc) {
   FlatJointOptions c;
   c.E_star = 10e9;

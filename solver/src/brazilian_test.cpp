@@ -20,6 +20,10 @@ namespace {
 constexpr double kCentralShare = 0.5;
 // Broken elements closer than (0.5 - kLoadingZone) D to a platen are the loading zones'.
 constexpr double kLoadingZone = 0.35;
+// The disc has split open when its horizontal diameter has grown by this share of the platens'
+// approach: an elastic disc stays near 0.15-0.2 (coal, nu 0.29), and the split opens it past 0.5
+// within a few thousand steps.
+constexpr double kSplitOpening = 0.5;
 
 // Seats a platen on the rim grains within half_arc of the loaded diameter on its side of the disc
 // (centre cx, cy; the vessel's radius): each touches it at zero force (a negative seat, its gap),
@@ -46,6 +50,12 @@ class BrazilianTest final : public LabProtocol {
   // drops the force by more than the stop's 20 % before any bond breaks (measured: seed 5 at
   // w/d 20 stopped at 1.35 MPa, its BTS is 3.88).
   bool stop_waits_for_a_crack() const override { return true; }
+  // Split open: the peak so far is the BTS. The halves of a weak disc seated on the loading arc
+  // can carry more load as they crush (coal, w/d 45, seed 2: the split at 0.64 MPa, then a rise
+  // to 1.41 MPa over 2000 more broken elements, which the 20 % drop never stopped).
+  bool failed(const Measurement& m) const override {
+    return m.strain > 0.0 && m.lateral >= kSplitOpening * m.strain;
+  }
   double boundary_velocity(const LoadingOptions& loading) const override {
     return loading.brazilian_velocity;
   }

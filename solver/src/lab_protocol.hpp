@@ -29,6 +29,9 @@ class LabProtocol {
   // pass the arming level: a drop before any bond broke is a boundary grain slipping, not the
   // material failing.
   virtual bool stop_waits_for_a_crack() const { return false; }
+  // Whether the specimen has failed by a sign of the test's own, once the stop is armed: the
+  // loading stops there and the peak so far is the strength, whatever the stress does next.
+  virtual bool failed(const Measurement& /*measured*/) const { return false; }
   // Speed of each loading boundary [m/s] when the loading gives no strain rate.
   virtual double boundary_velocity(const LoadingOptions& loading) const = 0;
   // Puts the loading boundaries (platens, grips) on the world made from the specimen, each

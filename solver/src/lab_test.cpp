@@ -226,7 +226,7 @@ LabResult run_lab_test(const Specimen& sp, const FlatJointOptions& c, const Load
     if (res.peak_stress > arm_level &&
         (!protocol->stop_waits_for_a_crack() || w.tensile_breaks + w.shear_breaks > 0))
       armed = true;
-    if (armed && m.stress < load.stop_fraction * res.peak_stress) {
+    if (armed && (m.stress < load.stop_fraction * res.peak_stress || protocol->failed(m))) {
       record();
       res.status = RunStatus::kCompleted;
       break;

@@ -86,9 +86,10 @@ struct IterationRecord {
 struct Envelope {
   double ucs_over_ts_min = 2.6, ucs_over_ts_max = 33.0;
   double nu_min = 0.027, nu_max = 0.366;
-  // A Brazilian target: UCS/BTS = (UCS/DT)(DT/BTS), with DT/BTS as the Brazilian test gives it
-  // on the thesis' rocks (docs/brazilian.md).
-  double dt_over_bts_min = 1.0, dt_over_bts_max = 1.6;
+  // A Brazilian target: UCS/BTS = (UCS/DT)(DT/BTS). DT/BTS is 1.22-1.48 on the thesis' five
+  // rocks (docs/brazilian.md) and rises with k* (the TS/t and BTS/t relations: 1.16 at k* 1.2,
+  // 1.49 at 4, 1.9 at 8 extrapolated), so the band is 1.1-1.9.
+  double dt_over_bts_min = 1.1, dt_over_bts_max = 1.9;
   std::string source = "docs/envelope.md (rockcal envelope, w/d 20)";
 };
 
