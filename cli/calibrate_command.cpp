@@ -288,6 +288,13 @@ int execute(const CalibrateArgs& a) {
           "phi_b = {:g} deg  mu = {:g}  N_r = {}\n",
           m.k_star, m.E_star_GPa, m.t_MPa, m.c_MPa, rock.phi_b_deg, rock.friction,
           rock.element_count);
+      if (rock.cohesion_MPa || rock.friction_angle_deg)
+        std::cout << fmt::format(
+            "laboratory Mohr-Coulomb (reported, not fitted: measure the calibrated rock's with "
+            "rockcal confined):{}{}\n",
+            rock.cohesion_MPa ? fmt::format(" c = {:g} MPa", *rock.cohesion_MPa) : "",
+            rock.friction_angle_deg ? fmt::format(" phi = {:g} deg", *rock.friction_angle_deg)
+                                    : "");
       if (rep.untested_correction) {
         const auto& r = rep.last_run_micro;
         std::cout << fmt::format(

@@ -283,6 +283,13 @@ TEST(Calibration, UnreachableTargetStopsBeforeAnyRun) {
   // No proposal ran: nothing is said to extrapolate.
   req.relations.design.k_star = {1.2, 1.3};
   EXPECT_TRUE(nlohmann::json::parse(report_json(req, rep))["relations_extrapolate"].empty());
+  // The rock's laboratory Mohr-Coulomb parameters are reported when given, never invented.
+  EXPECT_FALSE(nlohmann::json::parse(report_json(req, rep)).contains("laboratory"));
+  req.rock.cohesion_MPa = 30.0;
+  req.rock.friction_angle_deg = 50.0;
+  const nlohmann::json lab = nlohmann::json::parse(report_json(req, rep))["laboratory"];
+  EXPECT_EQ(lab["cohesion_MPa"], 30.0);
+  EXPECT_EQ(lab["friction_angle_deg"], 50.0);
 }
 
 TEST(Calibration, ABudgetEndingOnACorrectionGivesTheCorrectedProposalUntested) {

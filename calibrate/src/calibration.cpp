@@ -673,6 +673,10 @@ std::string report_json(const CalibrationRequest& req, const CalibrationReport& 
   // The report's keys name the four properties as kProperties does whatever the tensile test;
   // ts_test says which test the TS target and every TS value are of.
   j["ts_test"] = solver::lab_test(rock.ts_test).name;
+  // The rock's laboratory Mohr-Coulomb parameters, when its file gives them: reported beside the
+  // calibration, not fitted (the friction angle barely follows phi_b, README "rockcal confined").
+  if (rock.cohesion_MPa) j["laboratory"]["cohesion_MPa"] = *rock.cohesion_MPa;
+  if (rock.friction_angle_deg) j["laboratory"]["friction_angle_deg"] = *rock.friction_angle_deg;
   j["tolerance"] = rock.tolerance;
   for (int k = 0; k < 4; ++k) j["tolerances"][kProperties[k].name] = rock.tolerances()[k];
   j["relations"] = req.relations.source;
