@@ -41,11 +41,6 @@ std::string seed_range(const std::vector<std::uint64_t>& seeds) {
                                                       : fmt::format("{} seeds", seeds.size());
 }
 
-// "tension" or "Brazilian": the test of the TS target.
-std::string tensile_word(const calibrate::Properties& props) {
-  return props[1].test == solver::LabTestKind::kBrazilian ? "Brazilian" : "tension";
-}
-
 // The population estimate at the accepted proposal: target, estimate, COV of the specimens,
 // relative error, 95 % interval of the estimate, the specimens it rests on, pinned down or not.
 void print_population(const calibrate::CalibrationReport& rep, const calibrate::Properties& props) {
@@ -54,7 +49,7 @@ void print_population(const calibrate::CalibrationReport& rep, const calibrate::
       "population estimate at the {} proposal ({} UCS and {} {} tests, seeds {}, "
       "pooled over {} batch(es)):\n",
       rep.untested_correction ? "corrected (untested)" : "accepted", rep.ucs_tests,
-      rep.tension_tests, tensile_word(props), seed_range(rep.verification.seeds),
+      rep.tension_tests, calibrate::tensile_test_noun(props), seed_range(rep.verification.seeds),
       rep.history.size());
   std::cout << "  property      target    estimate     COV   rel. error   95 % interval         "
                "specimens  pinned\n";
@@ -80,7 +75,8 @@ void print_held_out(const calibrate::CalibrationReport& rep, const calibrate::Pr
   std::cout << fmt::format(
       "held-out check (batch {}: {} UCS and {} {} tests on fresh seeds {}, predicted before "
       "they ran):\n",
-      last.iteration, h.ucs_tests, h.tension_tests, tensile_word(props), seed_range(h.seeds));
+      last.iteration, h.ucs_tests, h.tension_tests, calibrate::tensile_test_noun(props),
+      seed_range(h.seeds));
   std::cout << "  property    predicted   95 % interval          batch mean   rel. error  agrees\n";
   for (int k = 0; k < 4; ++k) {
     const auto& p = rep.held_out_prediction->estimate[k];
@@ -104,13 +100,16 @@ int execute(const CalibrateArgs& a) {
   // --coefficients, else the rock file's calibration.coefficients, else the built-in relations.
   const std::string coefficients = a.coefficients.empty() ? rock.coefficients : a.coefficients;
   req.relations = coefficients.empty() ? default_relations() : read_relations(coefficients);
-  if (rock.ts_test == solver::LabTestKind::kBrazilian && req.relations.brazilian.model.empty())
+  try {
+    calibrate::relations_for(req.relations, rock.ts_test);  // what calibrate_rock will invert
+  } catch (const std::invalid_argument&) {
     throw InputError(fmt::format(
         "{}: target.ts_test = \"brazilian\" needs a BTS/t relation, and the relations {} have "
         "none (no [brazilian] table); name a coefficients file that has one (calibration."
         "coefficients or --coefficients), or fit one: rockcal sweep design --tests brazilian, "
         "then rockcal regress",
         a.rock, coefficients.empty() ? "built into rockcal" : "in " + coefficients));
+  }
   const calibrate::Properties props = calibrate::calibrated_properties(rock.ts_test);
   req.base = a.scene.empty() ? Scene{} : read_scene(a.scene);
   {
@@ -129,7 +128,7 @@ int execute(const CalibrateArgs& a) {
           "{} = {} cannot hold one batch: a batch is at least {} UCS + {} {} tests ({} "
           "runs{}); raise the budget to at least {} or lower the realisations",
           a.budget_runs ? std::string("--budget-runs") : a.rock + ": calibration.budget_runs",
-          rock.budget_runs, first.ucs, first.tension, tensile_word(props),
+          rock.budget_runs, first.ucs, first.tension, calibrate::tensile_test_noun(props),
           first.ucs + first.tension,
           rock.realisations == 0 ? fmt::format(", realisations auto on {} workers", req.workers)
                                  : std::string(),
@@ -159,7 +158,7 @@ int execute(const CalibrateArgs& a) {
         "iteration {}: k* {:.4f}  E* {:.3f} GPa  t {:.3f} MPa  c {:.3f} MPa  {} UCS + {} {} "
         "(seeds {})\n",
         it.iteration, v.micro.k_star, v.micro.E_star_GPa, v.micro.t_MPa, v.micro.c_MPa, v.ucs_tests,
-        v.tension_tests, tensile_word(props), seed_range(v.seeds));
+        v.tension_tests, calibrate::tensile_test_noun(props), seed_range(v.seeds));
     std::cout << "  estimate:";
     for (int k = 0; k < 4; ++k) {
       const auto& e = it.estimate.estimate[k];
@@ -187,10 +186,10 @@ int execute(const CalibrateArgs& a) {
                "{}\n",
                rock.name, rock.target.ucs_MPa, props[1].name, rock.target.ts_MPa, rock.target.E_GPa,
                rock.target.nu, rock.phi_b_deg, rock.width_over_d,
-               fmt::format("{} UCS + {} {} tests{}",
-                           calibrate::minimum_batch(rock, req.workers).ucs,
-                           calibrate::minimum_batch(rock, req.workers).tension, tensile_word(props),
-                           rock.realisations == 0 ? " (auto)" : ""),
+               fmt::format(
+                   "{} UCS + {} {} tests{}", calibrate::minimum_batch(rock, req.workers).ucs,
+                   calibrate::minimum_batch(rock, req.workers).tension,
+                   calibrate::tensile_test_noun(props), rock.realisations == 0 ? " (auto)" : ""),
                rock.tolerance_text(), rock.budget_runs, rock.budget_minutes, req.relations.source)
         << std::flush;
   const calibrate::CalibrationReport rep = calibrate::calibrate_rock(req);

@@ -112,12 +112,16 @@ std::vector<std::array<Summary, 4>> per_point(const std::vector<StudyPoint>& poi
   return out;
 }
 
+// Whether the sweep's realisations run Brazilian discs (its tables then get BTS columns).
+bool runs_discs(const calibrate::BatchTests& tests) {
+  return std::find(tests.begin(), tests.end(), solver::LabTestKind::kBrazilian) != tests.end();
+}
+
 void write_rows(const std::string& path, const std::vector<StudyPoint>& points,
                 const std::vector<StudyRow>& rows, const calibrate::BatchTests& tests) {
   OutputFile csv(path);
   csv.precision(10);
-  const bool discs =
-      std::find(tests.begin(), tests.end(), solver::LabTestKind::kBrazilian) != tests.end();
+  const bool discs = runs_discs(tests);
   for (const auto& [name, _] : points.front().parameters) csv << name << ',';
   csv << "seed";
   for (solver::LabTestKind t : tests) csv << ',' << solver::lab_test(t).name << "_status";
@@ -191,8 +195,7 @@ int execute(const SweepArgs& a) {
                         {"mpi_ranks", cluster.size()}};
   {
     OutputFile csv(out + "/" + a.kind + "_summary.csv");
-    const bool discs =
-        std::find(tests.begin(), tests.end(), solver::LabTestKind::kBrazilian) != tests.end();
+    const bool discs = runs_discs(tests);
     std::vector<std::vector<double>> bts(points.size());
     for (const StudyRow& r : rows)
       if (r.bts_MPa) bts[r.point].push_back(*r.bts_MPa);

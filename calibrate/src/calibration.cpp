@@ -294,7 +294,7 @@ Reachability check_envelope(const Rock& rock, const Envelope& e) {
   const bool bts = rock.ts_test == solver::LabTestKind::kBrazilian;
   const double lo = e.ucs_over_ts_min * (bts ? e.dt_over_bts_min : 1.0);
   const double hi = e.ucs_over_ts_max * (bts ? e.dt_over_bts_max : 1.0);
-  const char* ts = bts ? "BTS" : "TS";
+  const char* ts = calibrated_properties(rock.ts_test)[1].name;
   r.nearest_ucs_over_ts = std::clamp(ratio, lo, hi);
   r.nearest_nu = std::clamp(nu, e.nu_min, e.nu_max);
   std::string why;
@@ -337,8 +337,8 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
   };
   const Rock& rock = req.rock;
   const regress::Relations relations = relations_for(req.relations, rock.ts_test);
-  const char* tensile = rock.ts_test == solver::LabTestKind::kBrazilian ? "Brazilian" : "tension";
   const Properties properties = calibrated_properties(rock.ts_test);  // their names in messages
+  const char* tensile = tensile_test_noun(properties);
   CalibrationReport rep;
   // 0 + 1: the relations' proposal, and whether they can reach the targets at all.
   rep.envelope = check_envelope(rock, req.envelope);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "rockcal/calibrate/lab_values.hpp"
 #include "rockcal/calibrate/run_cache.hpp"
 
 namespace rockcal::calibrate {
@@ -39,9 +40,9 @@ RegressionData regression_data(db::RunStore& store, long study_id) {
       rel[2].x.push_back({k});
       rel[2].y.push_back(get("TS_MPa") / t);
     }
-    if (v.count("BTS_MPa") && get("central_split") == 1.0) {
+    if (v.count(kBrazilianStrength.result) && get(kBrazilianStrength.valid_when) == 1.0) {
       rel[4].x.push_back({k});
-      rel[4].y.push_back(get("BTS_MPa") / t);
+      rel[4].y.push_back(get(kBrazilianStrength.result) / t);
     }
     if (v.count("UCS_MPa")) {
       rel[3].x.push_back({k, std::tan(phi), E / c, t / c});

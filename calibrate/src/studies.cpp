@@ -188,6 +188,7 @@ std::vector<StudyRow> run_study(const std::string& name, const std::vector<Study
     }
   const std::vector<SceneRuns> done = run_batch(scenes, store_path, workers, name, quiet, name,
                                                 std::vector<BatchTests>(scenes.size(), tests));
+  const Properties discs = calibrated_properties(solver::LabTestKind::kBrazilian);
   for (std::size_t j = 0; j < done.size(); ++j) {
     StudyRow& row = rows[j];
     for (const LabRun& run : done[j].runs) {
@@ -196,8 +197,7 @@ std::vector<StudyRow> run_study(const std::string& name, const std::vector<Study
           run.record.wall_seconds + stored_value(run.record, "genesis_seconds").value_or(0.0);
     }
     row.values = lab_values(done[j].runs);
-    row.bts_MPa =
-        lab_values(done[j].runs, calibrated_properties(solver::LabTestKind::kBrazilian))[1];
+    row.bts_MPa = lab_values(done[j].runs, discs)[1];
   }
   return rows;
 }

@@ -39,6 +39,10 @@ inline constexpr PropertyInfo kBrazilianStrength = {
 // The four properties with the tensile strength measured by `tensile_test` (direct tension or
 // the Brazilian test; a rock's target.ts_test). Throws std::invalid_argument for another test.
 Properties calibrated_properties(solver::LabTestKind tensile_test);
+// The tensile strength's test as messages name it: "tension" or "Brazilian".
+inline const char* tensile_test_noun(const Properties& properties) {
+  return properties[1].test == solver::LabTestKind::kBrazilian ? "Brazilian" : "tension";
+}
 
 // One scene's properties, each absent when its test did not run or did not give a lab value.
 using LabValues = std::array<std::optional<double>, kPropertyCount>;
