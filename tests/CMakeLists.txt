@@ -21,7 +21,8 @@ add_executable(solver_tests
   brazilian_test.cpp
   biaxial_test.cpp
   smooth_joint_test.cpp
-  direct_shear_test.cpp)
+  direct_shear_test.cpp
+  team_split_test.cpp)
 target_include_directories(solver_tests PRIVATE ${PROJECT_SOURCE_DIR}/solver/src)
 target_link_libraries(solver_tests PRIVATE rockcal_solver GTest::gtest_main)
 gtest_discover_tests(solver_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ENVIRONMENT "${ROCKCAL_TEST_ENVIRONMENT}")

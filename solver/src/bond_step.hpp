@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "rockcal/solver/lab_test.hpp"
+#include "team_shares.hpp"
 
 namespace rockcal::solver {
 
@@ -104,6 +105,7 @@ struct BondStep {
   const std::int32_t* first_entry;
   const std::int32_t* second_entry;
   ThreadScratch* scratch;  // one per thread of the team
+  TeamSplit* split;        // the four-wide passes' shares (team_shares.hpp)
   bool record_cracks;
   bool vector_kernel;  // the four-wide kernels (intact_joints.hpp), taken at the step's start
   void set_slot(std::size_t s, double fx, double fy, double moment_first,

@@ -146,8 +146,7 @@ void FlatJointSet::by_block(const BondStep& step) {
   // so it writes only its own joints' state and slots.
   ThreadScratch& scratch = step.scratch[omp_get_thread_num()];
   const std::size_t n = size();
-  const auto [first_block, last_block] = share_of_team((n + 3) / 4);
-  const std::size_t begin = std::min(n, 4 * first_block), end = std::min(n, 4 * last_block);
+  const auto [begin, end] = step.split->share(n, 4);
   const Particles& p = step.particles;
   const IntactJointsView view{
       p.x.data(),       p.y.data(),         p.vx.data(),
@@ -164,19 +163,19 @@ void FlatJointSet::by_block(const BondStep& step) {
   const std::size_t tail = advance_intact_joints(view, begin, end, scratch.rest);
   for (auto k = scratch.rest.rbegin(); k != scratch.rest.rend() && std::size_t(*k) >= tail; ++k)
     kinematics[*k] = kinematics_of(std::size_t(*k), p, step.timestep);
-    // The joints left to the scalar law are shared out evenly over the team: damage gathers in a
-    // band of the specimen, so one thread's blocks can hold most of them. (Each joint writes only
-    // its own state and entries, so any thread may take it.)
-#pragma omp barrier
+  // The joints handed back, every thread's list one after the other, are shared out again: damage
+  // gathers in a band of the specimen, so one thread's blocks can hold most of them. (Each joint
+  // writes only its own state and entries, so any thread may take it.)
+  step.split->barrier();
   std::size_t total = 0;
   const std::size_t team = std::size_t(omp_get_num_threads());
   for (std::size_t t = 0; t < team; ++t) total += step.scratch[t].rest.size();
-  const auto [lo, hi] = share_of_team(total);
   // The damaged-joint kernel takes those whose elements stay as they are this step; the scalar
   // law the others (intact ones that break, removed ones, breaks, deletions).
   long nt = 0, ns = 0;
-  std::size_t seen = 0;
   scratch.scalar.clear();
+  const auto [lo, hi] = step.split->share(total);
+  std::size_t seen = 0;
   for (std::size_t t = 0; t < team && seen < hi; ++t) {
     const std::vector<std::int32_t>& list = step.scratch[t].rest;
     const std::size_t from = lo > seen ? lo - seen : 0;

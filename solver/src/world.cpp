@@ -123,9 +123,9 @@ void World::linear_forces() {
                                   dt,
                                   inv_ratio,
                                   mu};
-    const auto [begin, end] = share_of_team(n);
+    const auto [begin, end] = split_.share(n);
     for (std::size_t k = advance_linear_contacts(view, begin, end); k < end; ++k) advance(k);
-#pragma omp barrier
+    split_.barrier();
     return;
   }
 #pragma omp for schedule(static)
@@ -205,7 +205,7 @@ void World::gather_and_integrate() {
   if (kIntegrate && vector_kernel_) {
     // The gather, then the four-wide integration (integrate_particles.hpp) of this thread's
     // particles.
-    const auto [begin, end] = share_of_team(n);
+    const auto [begin, end] = split_.share(n, 4);
     for (std::size_t i = begin; i < end; ++i) gather(i);
     max_sq = integrate_particles(view, begin, end);
   } else {
@@ -244,21 +244,24 @@ template <bool kIntegrate>
 void World::step_body() {
   // Called by every thread of the step's parallel region (or once, serially). Two
   // synchronisations: the end of the contact loops and the end of the region.
+  split_.body_starts();
   std::size_t offset = 0;
   for_each_set(bond_sets(), [&](auto& set) {
     set.advance(BondStep{particles, timestep, step_count, contributions_.data(),
                          first_entry_.data() + offset, second_entry_.data() + offset,
-                         scratch_.data(), control.record_cracks, vector_kernel_});
+                         scratch_.data(), &split_, control.record_cracks, vector_kernel_});
     offset += set.size();
   });
   linear_forces();  // its implicit barrier also closes the bond sets' nowait loops
   gather_and_integrate<kIntegrate>();
+  split_.body_ends();
 }
 
 template <bool kIntegrate>
 void World::run_step_body() {
   const int threads = control.threads;
   if (int(scratch_.size()) != threads) scratch_.resize(threads);
+  split_.resize(threads);
   vector_kernel_ = intact_joint_kernel_enabled();
   wall_forces();  // serial and cheap; depends on positions only
   // Always open the step's own region, even for one thread (the if clause then makes it a team of
@@ -267,6 +270,7 @@ void World::run_step_body() {
   // loops across the caller's threads and index scratch_ past its end.
 #pragma omp parallel num_threads(threads) if (threads > 1)
   step_body<kIntegrate>();
+  split_.step_done();
   finish_contacts();
   finish_step(kIntegrate);
 }

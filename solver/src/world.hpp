@@ -135,6 +135,7 @@ class World {
   void run_step_body();
 
   std::vector<ThreadScratch> scratch_{1};
+  TeamSplit split_;  // the four-wide passes' shares of the team
   bool needs_rebuild() const;
 
   // What each contact (bond sets first, then linear pairs) does to each of its particles

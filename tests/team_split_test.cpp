@@ -1,0 +1,81 @@
+// The step's team split (solver/src/team_shares.hpp): shares that tile each range, start on the
+// alignment the four-wide passes need, and follow the threads' measured speed.
+#include <gtest/gtest.h>
+
+#include "team_shares.hpp"
+
+namespace rockcal::solver {
+namespace {
+
+// Every thread's share, in team order, for `count` items.
+std::vector<std::pair<std::size_t, std::size_t>> shares(const TeamSplit& split, std::size_t count,
+                                                        std::size_t align, int team) {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  for (int t = 0; t < team; ++t) out.push_back(split.share_of(count, align, t, team));
+  return out;
+}
+
+// One window of steps in which thread t was busy busy[t] seconds.
+void window(TeamSplit& split, const std::vector<double>& busy) {
+  for (int t = 0; t < int(busy.size()); ++t) split.add_busy(t, busy[std::size_t(t)]);
+  for (int s = 0; s < TeamSplit::kWindow; ++s) split.step_done();
+}
+
+TEST(TeamSplit, SharesTileTheRangeOnTheAlignment) {
+  TeamSplit split;
+  split.resize(3);
+  window(split, {1.0, 0.7, 2.0});  // uneven fractions
+  for (const std::size_t count : {0u, 1u, 5u, 10447u, 10448u}) {
+    const auto s = shares(split, count, 4, 3);
+    EXPECT_EQ(s.front().first, 0u);
+    EXPECT_EQ(s.back().second, count);
+    for (int t = 0; t < 3; ++t) {
+      EXPECT_LE(s[t].first, s[t].second) << count;
+      if (t > 0) {
+        EXPECT_EQ(s[t].first, s[t - 1].second) << count;
+      }
+      if (s[t].first < count) {
+        EXPECT_EQ(s[t].first % 4, 0u) << count;
+      }
+    }
+  }
+}
+
+TEST(TeamSplit, AThreadTwiceAsFastGetsTwoThirdsOfTheWork) {
+  TeamSplit split;
+  split.resize(2);
+  EXPECT_DOUBLE_EQ(split.fraction(0), 0.5);
+  // Thread 0 is half as fast: with equal shares it is busy twice as long.
+  window(split, {2.0, 1.0});
+  // Half the way from 1/2 to 1/3 in one window.
+  EXPECT_NEAR(split.fraction(0), 0.5 + 0.5 * (1.0 / 3.0 - 0.5), 1e-12);
+  // Later windows measure the new shares at the same speeds and converge to 1/3.
+  for (int w = 0; w < 30; ++w) {
+    const double f0 = split.fraction(0), f1 = split.fraction(1);
+    window(split, {f0 / 0.5, f1 / 1.0});
+  }
+  EXPECT_NEAR(split.fraction(0), 1.0 / 3.0, 1e-6);
+  EXPECT_NEAR(split.fraction(1), 2.0 / 3.0, 1e-6);
+  const auto s = shares(split, 3000, 1, 2);
+  EXPECT_NEAR(double(s[0].second), 1000.0, 1.0);
+}
+
+TEST(TeamSplit, AStalledThreadIsNotStarvedOfWork) {
+  TeamSplit split;
+  split.resize(2);
+  for (int w = 0; w < 20; ++w) window(split, {1000.0, 1e-3});
+  EXPECT_NEAR(split.fraction(0), 0.25 / 2 / (0.25 / 2 + 1.0), 0.02);
+  EXPECT_GT(split.fraction(0), 0.1);
+}
+
+TEST(TeamSplit, ATeamOfAnotherSizeGetsEvenShares) {
+  TeamSplit split;
+  split.resize(2);
+  window(split, {3.0, 1.0});
+  // A world stepped inside a caller's parallel region runs as a team of one, or a caller's team.
+  EXPECT_EQ(split.share_of(100, 1, 0, 1), std::make_pair(std::size_t(0), std::size_t(100)));
+  EXPECT_EQ(split.share_of(100, 4, 1, 4), std::make_pair(std::size_t(24), std::size_t(48)));
+}
+
+}  // namespace
+}  // namespace rockcal::solver
