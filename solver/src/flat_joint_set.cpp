@@ -142,8 +142,8 @@ void FlatJointSet::forces_pass(const BondStep& step) {
 template <bool kLog>
 void FlatJointSet::by_block(const BondStep& step) {
   // The four-wide kernel takes the blocks of four joints that are intact and stay elastic; the
-  // scalar law takes the rest of this thread's joints, in order. Each thread owns whole blocks,
-  // so it writes only its own joints' state and slots.
+  // damaged-joint kernel and the scalar law take the rest of this thread's joints. Each thread
+  // owns whole blocks, so it writes only its own joints' state and slots.
   ThreadScratch& scratch = step.scratch[omp_get_thread_num()];
   const std::size_t n = size();
   const auto [begin, end] = step.split->share(n, 4);
@@ -163,26 +163,14 @@ void FlatJointSet::by_block(const BondStep& step) {
   const std::size_t tail = advance_intact_joints(view, begin, end, scratch.rest);
   for (auto k = scratch.rest.rbegin(); k != scratch.rest.rend() && std::size_t(*k) >= tail; ++k)
     kinematics[*k] = kinematics_of(std::size_t(*k), p, step.timestep);
-  // The joints handed back, every thread's list one after the other, are shared out again: damage
-  // gathers in a band of the specimen, so one thread's blocks can hold most of them. (Each joint
-  // writes only its own state and entries, so any thread may take it.)
-  step.split->barrier();
-  std::size_t total = 0;
-  const std::size_t team = std::size_t(omp_get_num_threads());
-  for (std::size_t t = 0; t < team; ++t) total += step.scratch[t].rest.size();
-  // The damaged-joint kernel takes those whose elements stay as they are this step; the scalar
-  // law the others (intact ones that break, removed ones, breaks, deletions).
+  // The damaged-joint kernel takes the joints handed back whose elements stay as they are this
+  // step; the scalar law the others (intact ones that break, removed ones, breaks, deletions).
+  // Each thread keeps its own: where damage gathers in one thread's part of the specimen, the
+  // team split (team_shares.hpp) moves that thread's share, as it does for a slower core, and no
+  // barrier is spent on sharing them out again.
   long nt = 0, ns = 0;
   scratch.scalar.clear();
-  const auto [lo, hi] = step.split->share(total);
-  std::size_t seen = 0;
-  for (std::size_t t = 0; t < team && seen < hi; ++t) {
-    const std::vector<std::int32_t>& list = step.scratch[t].rest;
-    const std::size_t from = lo > seen ? lo - seen : 0;
-    const std::size_t to = std::min(list.size(), hi - seen);
-    if (to > from) advance_damaged_joints(view, list.data() + from, to - from, scratch.scalar);
-    seen += list.size();
-  }
+  advance_damaged_joints(view, scratch.rest.data(), scratch.rest.size(), scratch.scalar);
   for (const std::int32_t k : scratch.scalar)
     advance_joint<kLog>(std::size_t(k), kinematics[std::size_t(k)], step, nt, ns, scratch.cracks);
   scratch.tensile_breaks = nt;
