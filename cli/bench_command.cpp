@@ -2,6 +2,7 @@
 // particle-steps per second for 1 thread (the baseline, measured in the same run) and for
 // --threads N, their ratio, contacts per particle, steps to failure and wall time, and appends
 // a row to a per-machine CSV.
+#include <sched.h>
 #include <spdlog/fmt/fmt.h>
 #include <unistd.h>
 
@@ -166,6 +167,35 @@ ChildRun run_child(const std::string& binary, const BenchArgs& a, int threads,
   return run;
 }
 
+// The processors this process may run on, in order.
+std::vector<int> allowed_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> cpus;
+  if (sched_getaffinity(0, sizeof set, &set) == 0)
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+      if (CPU_ISSET(c, &set)) cpus.push_back(c);
+  return cpus;
+}
+
+// Runs f with this process (and so the children it starts) held to `cpus`, then lets it go back.
+template <typename F>
+auto on_cpus(const std::vector<int>& cpus, F&& f) {
+  cpu_set_t before, set;
+  CPU_ZERO(&set);
+  for (int c : cpus) CPU_SET(c, &set);
+  const bool held = sched_getaffinity(0, sizeof before, &before) == 0 &&
+                    sched_setaffinity(0, sizeof set, &set) == 0;
+  struct Release {
+    bool held;
+    cpu_set_t* before;
+    ~Release() {
+      if (held) sched_setaffinity(0, sizeof *before, before);
+    }
+  } release{held, &before};
+  return f();
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -189,6 +219,18 @@ int execute_compare(const BenchArgs& a) {
                                   .string();
   std::vector<int> counts{1};
   if (a.threads != 1) counts.push_back(a.threads);
+  // The one-thread run is made once on each of the processors the N-thread run uses, each held
+  // to its processor, and its rate is their mean: the cores of a machine (the vCPUs of a VM
+  // above all) do not run at one speed, and which one is slower changes from minute to minute
+  // (docs/performance.md). A one-thread run left to the scheduler lands on either, so its rate,
+  // and the N-thread speed-up over it, would measure the placement as much as the code.
+  const std::vector<int> cpus = allowed_cpus();
+  std::vector<int> one_thread_cpus;
+  if (a.threads > 1 && int(cpus.size()) >= a.threads)
+    one_thread_cpus.assign(cpus.begin(), cpus.begin() + a.threads);
+  // per_cpu[side][k][round]: the one-thread rate on one_thread_cpus[k]
+  std::vector<std::vector<std::vector<double>>> per_cpu(
+      2, std::vector<std::vector<double>>(one_thread_cpus.size()));
   // rates[side][count][round]
   std::vector<std::vector<std::vector<double>>> rates(
       2, std::vector<std::vector<double>>(counts.size()));
@@ -202,17 +244,32 @@ int execute_compare(const BenchArgs& a) {
     for (int o = 0; o < 2; ++o) {
       const int side = (r + o) % 2;
       for (std::size_t c = 0; c < counts.size(); ++c) {
-        const ChildRun run = run_child(binaries[side], a, counts[c], scratch);
-        rates[side][c].push_back(run.rate);
-        std::cerr << fmt::format(
-            "bench --compare: round {}/{} {} threads {}: {:.3g} "
-            "particle-steps/s (steps {}, UCS {} MPa)\n",
-            r + 1, a.rounds, names[side], counts[c], run.rate, run.steps, run.ucs);
-        const auto [it, fresh] = first.emplace(counts[c], std::make_pair(run.steps, run.ucs));
-        if (!fresh && (it->second.first != run.steps || it->second.second != run.ucs))
-          mismatches.push_back(fmt::format("{} threads {}: steps {} UCS {} against steps {} UCS {}",
-                                           names[side], counts[c], run.steps, run.ucs,
-                                           it->second.first, it->second.second));
+        auto check = [&](const ChildRun& run, const std::string& where) {
+          std::cerr << fmt::format(
+              "bench --compare: round {}/{} {} threads {}{}: {:.3g} "
+              "particle-steps/s (steps {}, UCS {} MPa)\n",
+              r + 1, a.rounds, names[side], counts[c], where, run.rate, run.steps, run.ucs);
+          const auto [it, fresh] = first.emplace(counts[c], std::make_pair(run.steps, run.ucs));
+          if (!fresh && (it->second.first != run.steps || it->second.second != run.ucs))
+            mismatches.push_back(
+                fmt::format("{} threads {}: steps {} UCS {} against steps {} UCS {}", names[side],
+                            counts[c], run.steps, run.ucs, it->second.first, it->second.second));
+        };
+        if (counts[c] == 1 && !one_thread_cpus.empty()) {
+          double sum = 0.0;
+          for (std::size_t k = 0; k < one_thread_cpus.size(); ++k) {
+            const ChildRun run = on_cpus({one_thread_cpus[k]},
+                                         [&] { return run_child(binaries[side], a, 1, scratch); });
+            check(run, fmt::format(" on cpu {}", one_thread_cpus[k]));
+            per_cpu[side][k].push_back(run.rate);
+            sum += run.rate;
+          }
+          rates[side][c].push_back(sum / double(one_thread_cpus.size()));
+        } else {
+          const ChildRun run = run_child(binaries[side], a, counts[c], scratch);
+          check(run, "");
+          rates[side][c].push_back(run.rate);
+        }
       }
     }
   }
@@ -222,9 +279,16 @@ int execute_compare(const BenchArgs& a) {
                            a.width_over_d, a.rounds);
   std::cout << fmt::format("  this:  {}\n  other: {}\n", self, a.compare);
   for (std::size_t c = 0; c < counts.size(); ++c) {
-    for (int side = 0; side < 2; ++side)
-      std::cout << fmt::format("  {:5} threads {}:{}\n", names[side], counts[c],
-                               rates_text(rates[side][c]));
+    for (int side = 0; side < 2; ++side) {
+      if (counts[c] == 1)
+        for (std::size_t k = 0; k < one_thread_cpus.size(); ++k)
+          std::cout << fmt::format("  {:5} threads 1 on cpu {}:{}\n", names[side],
+                                   one_thread_cpus[k], rates_text(per_cpu[side][k]));
+      std::cout << fmt::format(
+          "  {:5} threads {}{}:{}\n", names[side], counts[c],
+          counts[c] == 1 && !one_thread_cpus.empty() ? ", mean of the cpus" : "",
+          rates_text(rates[side][c]));
+    }
     std::vector<double> ratio;
     for (int r = 0; r < a.rounds; ++r) ratio.push_back(rates[0][c][r] / rates[1][c][r]);
     const auto [lo, hi] = std::minmax_element(ratio.begin(), ratio.end());
@@ -267,7 +331,8 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--compare", args->compare,
                   "another rockcal binary (e.g. an earlier commit's): both run the test as "
                   "interleaved pairs, --rounds times, and each side's spread and the ratio are "
-                  "printed; with --threads N also each side's N-thread speed-up");
+                  "printed; with --threads N also each side's N-thread speed-up over the mean "
+                  "of its one-thread runs, one held to each of the first N processors");
   cmd->add_option("--rounds", args->rounds, "rounds of --compare")->check(integer_in(1, 100));
   cmd->callback([args]() { args->compare.empty() ? execute(*args) : execute_compare(*args); });
 }
