@@ -300,5 +300,28 @@ TEST(SmoothJointGeometry, AJointLiesThroughTheSpecimensCentreAndAPersistentOneSp
   EXPECT_NEAR(far.by, 0.054, 1e-12);
 }
 
+TEST(SmoothJointGeometry, ADiscsPersistentJointEndsOnItsRim) {
+  SpecimenOptions o;
+  o.shape = SpecimenShape::kDisc;
+  o.width = 0.054;  // the vessel [0, w] x [0, w], centre (27, 27) mm
+  SmoothJointOptions j;
+  j.angle = 30 * kDeg;
+  j.y = 0.010;  // a chord 10 mm above the centre
+  const JointLine l = joint_line(j, o, 0.0);
+  for (const auto& [x, y] : {std::pair{l.ax, l.ay}, std::pair{l.bx, l.by}})
+    EXPECT_NEAR(std::hypot(x - 0.027, y - 0.027), 0.027, 1e-12);
+  // Along the joint's direction, through (27, 37) mm: the chord's midpoint is the foot of the
+  // perpendicular from the centre, at distance 10 cos(30 deg) mm.
+  const double mx = 0.5 * (l.ax + l.bx) - 0.027, my = 0.5 * (l.ay + l.by) - 0.027;
+  EXPECT_NEAR(std::hypot(mx, my), 0.010 * std::cos(30 * kDeg), 1e-12);
+  EXPECT_NEAR(std::atan2(l.by - l.ay, l.bx - l.ax), 30 * kDeg, 1e-12);
+  // One that misses the disc is a point.
+  j.y = 0.040;
+  j.angle = 0.0;
+  const JointLine none = joint_line(j, o, 0.0);
+  EXPECT_EQ(none.ax, none.bx);
+  EXPECT_EQ(none.ay, none.by);
+}
+
 }  // namespace
 }  // namespace rockcal::solver

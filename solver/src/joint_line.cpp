@@ -16,8 +16,17 @@ JointLine joint_line(const SmoothJointOptions& joint, const SpecimenOptions& spe
   double back = reach, ahead = reach;
   if (joint.length > 0.0) {
     back = ahead = 0.5 * joint.length;
+  } else if (reach <= 0.0 && disc) {
+    // To the disc's rim: |m + s d - c| = w/2 with c the disc's centre, so s solves
+    // s^2 + 2 b s + (|m - c|^2 - R^2) = 0 with b = (m - c).d. A joint that misses the disc
+    // is the point m.
+    const double R = 0.5 * w, b = joint.x * dx + joint.y * dy;
+    const double disc_term = b * b - (joint.x * joint.x + joint.y * joint.y - R * R);
+    const double root = disc_term > 0.0 ? std::sqrt(disc_term) : 0.0;
+    ahead = disc_term > 0.0 ? root - b : 0.0;
+    back = disc_term > 0.0 ? root + b : 0.0;
   } else if (reach <= 0.0) {
-    // To the outline: the rectangle [0, w] x [0, h] (the disc's bounding square, for pictures).
+    // To the outline: the rectangle [0, w] x [0, h].
     ahead = back = 1e300;
     const auto clip = [&](double d, double m, double lo, double hi) {
       if (d > 1e-12) ahead = std::min(ahead, (hi - m) / d), back = std::min(back, (m - lo) / d);

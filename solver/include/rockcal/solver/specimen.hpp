@@ -59,7 +59,8 @@ Specimen generate_specimen(const SpecimenOptions& options, const FlatJointOption
 
 // Where a joint lies in a specimen: its end points [m]. The joint is centred on the specimen's
 // centre plus (joint.x, joint.y) (a disc's vessel is [0, w] x [0, w]); a persistent one (length 0)
-// reaches `reach` either side, or to the specimen's outline when reach is 0 (for pictures).
+// reaches `reach` either side, or to the specimen's outline (a rectangle's sides, a disc's rim)
+// when reach is 0 (for pictures and the joints' VTK).
 struct JointLine {
   double ax, ay, bx, by;
 };
