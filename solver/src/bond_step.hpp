@@ -43,15 +43,8 @@ struct alignas(64) ThreadScratch {
   double max_disp_sq = 0.0;
   std::vector<CrackEvent> cracks;
   std::vector<std::int32_t> rest;    // joints the intact kernel handed back
-  std::vector<std::int32_t> scalar;  // of this thread's share of them, those left to the scalar law
+  std::vector<std::int32_t> scalar;  // of those, the ones left to the scalar law
 };
-
-// This thread's even share [begin, end) of `count` items, in team order (inside the step's
-// parallel region; the whole range for a team of one).
-inline std::pair<std::size_t, std::size_t> share_of_team(std::size_t count) {
-  const std::size_t team = std::size_t(omp_get_num_threads()), me = omp_get_thread_num();
-  return {count * me / team, count * (me + 1) / team};
-}
 
 // Moment about a particle centre of a force (fx, fy) applied at lever arm (ax, ay) from it:
 // the z component of a x F.
