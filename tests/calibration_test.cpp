@@ -219,6 +219,26 @@ TEST(Calibration, PooledEstimateAtOneProposalIsTheStudentTMean) {
   EXPECT_EQ(plan_batch(r, true, {0.02, 0.02, 0.02, 0.02}, {2, 6}).tension, 6);
 }
 
+TEST(Calibration, APinnedTensileStrengthKeepsOnlyTheHeldOutShareOfTensionTests) {
+  // UCS at 8 % scatter on 6 specimens is far from a +-2 % interval; TS is pinned and on target:
+  // the batch asks for UCS tests and one tension test per minimum UCS test (the held-out check),
+  // not the minimum's five per UCS test.
+  PopulationReport r;
+  r.estimate[0].mean = 100, r.estimate[0].sd = 8.0, r.estimate[0].specimens = 6;
+  r.estimate[0].standard_error = 8.0 / std::sqrt(6.0);
+  r.estimate[1].mean = 10, r.estimate[1].sd = 0.5, r.estimate[1].specimens = 60;
+  r.estimate[1].standard_error = 0.5 / std::sqrt(60.0);
+  r.estimate[1].ci_low = 9.87, r.estimate[1].ci_high = 10.13;
+  r.relative_error = {0.0, 0.001, 0.0, 0.0};
+  for (int k : {1, 2, 3}) r.pinned[k] = true;
+  const BatchPlan plan = plan_batch(r, false, {0.02, 0.02, 0.02, 0.02}, {2, 10});
+  EXPECT_GT(plan.ucs, 30);
+  EXPECT_EQ(plan.tension, 2);
+  // An offset beyond a quarter of the tolerance is corrected, so the tension tests come back.
+  r.relative_error[1] = 0.008;
+  EXPECT_EQ(plan_batch(r, false, {0.02, 0.02, 0.02, 0.02}, {2, 10}).tension, 10);
+}
+
 TEST(Calibration, AnOffsetAboveAQuarterOfTheToleranceIsCorrectedOnceItHasAnInterval) {
   // The pooled estimate is the best guess whether or not its interval still holds the target:
   // +0.6 % with an interval of [-1.1, +2.3] % is corrected at a 2 % tolerance, +0.4 % is not, and

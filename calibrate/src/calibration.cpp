@@ -286,6 +286,11 @@ BatchPlan plan_batch(const PopulationReport& now, bool correcting,
                      const std::array<double, 4>& tolerance, const BatchPlan& minimum) {
   if (correcting) return minimum;
   BatchPlan plan = minimum;
+  // With TS pinned down, tension tests only keep the held-out check (one per UCS test): at the
+  // end of a strong rock's calibration UCS binds, and the minimum's five tension tests per UCS
+  // test took a sixth of each batch (granite, w/d 45: 10 x 4.9 s beside 2 x 41 s).
+  if (now.pinned[1] && !needs_correction(now, 1, tolerance[1]))
+    plan.tension = std::min(minimum.tension, minimum.ucs);
   for (int k = 0; k < 4; ++k) {
     if (now.pinned[k]) continue;
     // What is left of the band once the estimate's own offset is taken out (at least a quarter
@@ -424,7 +429,8 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
       for (double f = 1.0; !fits(plan) && f > 0.0; f -= 0.01)
         plan = {std::max(minimum.ucs, int(wanted.ucs * f)), wanted.tension};
       for (double f = 1.0; !fits(plan) && f > 0.0; f -= 0.01)
-        plan = {minimum.ucs, std::max(minimum.tension, int(wanted.tension * f))};
+        plan = {minimum.ucs,
+                std::max(std::min(minimum.tension, wanted.tension), int(wanted.tension * f))};
     }
     IterationRecord rec;
     rec.iteration = it;
@@ -484,9 +490,13 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
         // estimate still needs goes to the new proposal, so that the accepted proposal's
         // estimate rests on specimens run at it, not only on specimens carried to it. A large
         // one is first seen with the minimum batch.
-        plan = rec.estimate.within ? BatchPlan{std::max(minimum.ucs, wanted.ucs / 2),
-                                               std::max(minimum.tension, wanted.tension / 2)}
-                                   : minimum;
+        // A pinned, settled TS keeps plan_batch's held-out share of tension tests.
+        const bool ts_settled = wanted.tension < minimum.tension;
+        plan = rec.estimate.within
+                   ? BatchPlan{std::max(minimum.ucs, wanted.ucs / 2),
+                               ts_settled ? wanted.tension
+                                          : std::max(minimum.tension, wanted.tension / 2)}
+                   : minimum;
         rec.decision = fmt::format("correct the proposal; next batch {} UCS, {} {}", plan.ucs,
                                    plan.tension, tensile);
       } else {
