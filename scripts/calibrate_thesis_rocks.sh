@@ -1,19 +1,27 @@
 #!/usr/bin/env bash
-# Calibrates the five shipped thesis rocks with their rock files' defaults (w/d, auto batches, 2 %
-# tolerance, 10 min budget, Hawkesbury 25 min), then runs each result's fresh-specimen check
-# (scripts/fresh_check.sh: 10 UCS and 30 tension tests on seeds from 500001), and prints one
-# summary line per rock. Every calibration run goes to the store, so a rerun reuses what is there
-# (pass a fresh --db to measure run times).
-#   [ROCKCAL=path/to/rockcal] scripts/calibrate_thesis_rocks.sh [DB] [OUT]
+# The acceptance round of docs/calibration.md: calibrates each rock with its rock file's defaults
+# (w/d, auto batches, tolerances, budget: 10 min, Hawkesbury 25 min) on a store of its own (so
+# the wall time is the rock's, not a reuse), then runs its fresh-specimen check
+# (scripts/fresh_check.sh: at least 10 UCS and 80 tension tests on the rock's fresh seeds, more
+# where a fresh mean's standard error is above 1 %), and prints one summary line per rock. Run it
+# with nothing else on the cores: the budget is in minutes.
+#   [ROCKCAL=path/to/rockcal] scripts/calibrate_thesis_rocks.sh [OUT] [ROCK...]
+#   ROCK: a name in data/rocks/ (default: granite and the five thesis rocks)
+# Table: scripts/calibration_table.py OUT/*/
 set -uo pipefail
 cd "$(dirname "$0")/.."
-db=${1:-rockcal.db}
-out=${2:-out/calibrate}
-for rock in avro_granite sandstone transjurane_sandstone coal hawkesbury_sandstone; do
-  "${ROCKCAL:-./build/rockcal}" calibrate --rock "data/rocks/$rock.toml" --db "$db" --out "$out/$rock" \
-    --no-progress > "$out.$rock.log" 2>&1
+out=${1:-out/round}
+shift || true
+rocks=("$@")
+((${#rocks[@]})) || rocks=(granite coal sandstone transjurane_sandstone avro_granite hawkesbury_sandstone)
+mkdir -p "$out"
+for rock in "${rocks[@]}"; do
+  dir="$out/$rock"
+  mkdir -p "$dir"
+  "${ROCKCAL:-./build/rockcal}" calibrate --rock "data/rocks/$rock.toml" --db "$dir/rockcal.db" \
+    --out "$dir" --no-progress > "$dir/calibrate.log" 2>&1
   code=$?
-  ROCKCAL="${ROCKCAL:-./build/rockcal}" scripts/fresh_check.sh "data/rocks/$rock.toml" "$out/$rock" \
-    > "$out.$rock.fresh.log" 2>&1
-  echo "$rock: exit $code -- $(tail -1 "$out.$rock.log"); fresh check: $(tail -1 "$out.$rock.fresh.log")"
+  ROCKCAL="${ROCKCAL:-./build/rockcal}" scripts/fresh_check.sh "data/rocks/$rock.toml" "$dir" \
+    > "$dir/fresh.log" 2>&1
+  echo "$rock: exit $code -- $(tail -1 "$dir/calibrate.log"); fresh check: $(tail -1 "$dir/fresh.log")"
 done

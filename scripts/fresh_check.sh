@@ -6,7 +6,9 @@
 # sample of the rock's own, since genesis ignores the micro-parameters), N_UCS UCS
 # tests and N_TENSION tests of the rock's tensile test (direct tension, or the Brazilian test when
 # target.ts_test = "brazilian": a disc that did not split centrally is no BTS) (defaults 10 and
-# 30), two at a time; prints per property
+# 80: a tension test costs a tenth of a UCS test, and a weak-section specimen comes one in four to
+# six, so 30-40 may hold one and sit 2-3 % high: granite's seeds 749001-749037 did), two at a
+# time; prints per property
 # the fresh mean, its standard error and 95 % interval, the relative error from the target and
 # whether it is within 3 % (UCS, TS) or 2 % (E, nu); writes fresh_check.json beside the report.
 # N_UCS and N_TENSION are the first round; where the scatter leaves the fresh mean's standard
@@ -19,7 +21,7 @@
 # scripts/tension_sections.py: where the tension specimens broke).
 # Usage: scripts/fresh_check.sh ROCK.toml CALIBRATION_DIR [N_UCS] [N_TENSION] [FIRST_SEED]
 set -euo pipefail
-rock=$1; dir=$2; n_ucs=${3:-10}; n_tension=${4:-30}
+rock=$1; dir=$2; n_ucs=${3:-10}; n_tension=${4:-80}
 # calibrate::rock_first_seed (calibrate/include/rockcal/calibrate/rock.hpp), moved by 500000.
 first=${5:-$(python3 - "$rock" <<'PY'
 import sys, tomllib
