@@ -239,6 +239,41 @@ TEST(Calibration, APinnedTensileStrengthKeepsOnlyTheHeldOutShareOfTensionTests) 
   EXPECT_EQ(plan_batch(r, false, {0.02, 0.02, 0.02, 0.02}, {2, 10}).tension, 10);
 }
 
+TEST(Calibration, ABatchThatDoesNotFitIsCutWhereItNarrowsTheWidestInterval) {
+  // A cost model of 40 s per UCS test and 5 s per tension test, 200 s available.
+  const auto fits = [](const BatchPlan& p) { return 40.0 * p.ucs + 5.0 * p.tension <= 200.0; };
+  const auto estimate = [](double cov, int n) {
+    PopulationEstimate e;
+    e.mean = 100, e.sd = 100 * cov, e.specimens = n;
+    e.standard_error = e.sd / std::sqrt(double(n));
+    return e;
+  };
+  const std::array<double, 4> tol{0.03, 0.03, 0.03, 0.03};
+  const BatchPlan minimum{2, 10};
+  PopulationReport r;
+  // UCS binds (6 specimens at 7 %), TS pinned: the time goes to UCS tests.
+  r.estimate = {estimate(0.07, 6), estimate(0.07, 60), estimate(0.01, 6), estimate(0.02, 6)};
+  const BatchPlan ucs_bound = fit_batch(r, tol, {20, 2}, minimum, fits);
+  EXPECT_EQ(ucs_bound.ucs, 4);
+  EXPECT_EQ(ucs_bound.tension, 2);
+  // TS binds (10 specimens), UCS, E and nu pinned: the minimum's UCS tests, the rest tension.
+  r.estimate = {estimate(0.02, 40), estimate(0.07, 10), estimate(0.01, 40), estimate(0.01, 40)};
+  const BatchPlan ts_bound = fit_batch(r, tol, {2, 80}, minimum, fits);
+  EXPECT_EQ(ts_bound.ucs, 2);
+  EXPECT_EQ(ts_bound.tension, 24);
+  // Both wide: neither extreme. Shrinking the UCS tests first gave 2 + 24 here.
+  r.estimate = {estimate(0.07, 4), estimate(0.07, 20), estimate(0.01, 4), estimate(0.02, 4)};
+  const BatchPlan both = fit_batch(r, tol, {39, 94}, minimum, fits);
+  EXPECT_TRUE(fits(both));
+  EXPECT_GT(both.ucs, 2);
+  EXPECT_GE(both.tension, 10);
+  // Nothing above the minimum fits: the minimum.
+  const auto tight = [](const BatchPlan& p) { return p.ucs <= 2 && p.tension <= 10; };
+  const BatchPlan least = fit_batch(r, tol, {39, 94}, minimum, tight);
+  EXPECT_EQ(least.ucs, 2);
+  EXPECT_EQ(least.tension, 10);
+}
+
 TEST(Calibration, AnOffsetAboveAQuarterOfTheToleranceIsCorrectedOnceItHasAnInterval) {
   // The pooled estimate is the best guess whether or not its interval still holds the target:
   // +0.6 % with an interval of [-1.1, +2.3] % is corrected at a 2 % tolerance, +0.4 % is not, and

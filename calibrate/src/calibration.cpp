@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <optional>
@@ -306,6 +307,39 @@ BatchPlan plan_batch(const PopulationReport& now, bool correcting,
   return plan;
 }
 
+BatchPlan fit_batch(const PopulationReport& now, const std::array<double, 4>& tolerance,
+                    const BatchPlan& wanted, const BatchPlan& minimum,
+                    const std::function<bool(const BatchPlan&)>& fits) {
+  // Each property's interval after the batch, over the band plan_batch aims it at; UCS tests
+  // narrow UCS, E and nu, tension tests TS. Shrinking the UCS tests first had starved UCS where it
+  // bound (granite: 2 UCS + 57 tension tests, 208 of its 600 s, for a UCS interval of +-4 %), and
+  // shrinking both alike had starved the cheap tension tests where UCS wanted hundreds (sandstone:
+  // 2 + 6 of 432 + 429).
+  const auto widest = [&](const BatchPlan& p) {
+    double worst = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      const double band =
+          std::max(tolerance[k] - std::fabs(now.relative_error[k]), 0.25 * tolerance[k]);
+      worst = std::max(worst, half_width_after(now.estimate[k], k == 1 ? p.tension : p.ucs) / band);
+    }
+    return worst;
+  };
+  const int fewest_tension = std::min(minimum.tension, wanted.tension);
+  BatchPlan best = minimum;
+  double best_width = std::numeric_limits<double>::infinity();
+  bool found = false;
+  for (int ucs = std::max(wanted.ucs, minimum.ucs); ucs >= minimum.ucs; --ucs) {
+    int tension = std::max(wanted.tension, fewest_tension);
+    while (tension > fewest_tension && !fits({ucs, tension})) --tension;
+    const BatchPlan p{ucs, tension};
+    if (!fits(p)) continue;
+    const double w = widest(p);
+    // The first (most UCS tests) wins a tie: a UCS test narrows three properties.
+    if (!found || w < best_width) best = p, best_width = w, found = true;
+  }
+  return best;
+}
+
 Reachability check_envelope(const Rock& rock, const Envelope& e) {
   Reachability r;
   const double ratio = rock.target.ucs_MPa / rock.target.ts_MPa;
@@ -421,16 +455,12 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
         return 1.15 * cost(p) <= allowed && rep.runs + p.ucs + p.tension <= rock.budget_runs;
       };
       if (!fits(minimum)) break;
-      // The UCS tests shrink first: a UCS test costs 6-8 tension tests, and when the UCS interval
-      // cannot be pinned in the time left anyway, shrinking both alike starved the cheap tension
-      // tests (sandstone: wanted 432 UCS + 429 tension, ran 2 + 6, and ended with 24 TS
-      // specimens, TS interval +-2.5 %). Then the tension tests, down to the minimum.
-      const BatchPlan wanted = plan;
-      for (double f = 1.0; !fits(plan) && f > 0.0; f -= 0.01)
-        plan = {std::max(minimum.ucs, int(wanted.ucs * f)), wanted.tension};
-      for (double f = 1.0; !fits(plan) && f > 0.0; f -= 0.01)
-        plan = {minimum.ucs,
-                std::max(std::min(minimum.tension, wanted.tension), int(wanted.tension * f))};
+      // A batch that does not fit is cut to the one whose widest interval comes out narrowest.
+      if (!fits(plan))
+        plan = fit_batch(population_at(observations,
+                                       as_array(regress::predict(relations, micro, rock.phi_b_deg)),
+                                       target, tol),
+                         tol, plan, minimum, fits);
     }
     IterationRecord rec;
     rec.iteration = it;

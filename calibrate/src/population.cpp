@@ -169,18 +169,20 @@ int specimens_needed(double cov, double half_width, int minimum) {
 
 namespace rockcal::calibrate {
 
+double half_width_after(const PopulationEstimate& e, int more) {
+  const double n = e.specimens, m = std::max(0, more);
+  if (!(e.mean > 0.0) || n + m < kMinimumForInterval || !std::isfinite(e.standard_error))
+    return std::numeric_limits<double>::infinity();
+  const double scatter2 = e.sd * e.sd;
+  const double slope2 = std::max(0.0, e.standard_error * e.standard_error - scatter2 / n);
+  const double se2 = scatter2 / (n + m) + slope2 * (n / (n + m)) * (n / (n + m));
+  return student_t95(int(n + m) - 1) * std::sqrt(se2) / e.mean;
+}
+
 int more_specimens_needed(const PopulationEstimate& e, double half_width) {
   if (!(e.mean > 0.0) || e.specimens < kMinimumForInterval || !(half_width > 0.0))
     return std::max(2, kMinimumForInterval - e.specimens);
-  const double n = e.specimens;
-  const double scatter2 = e.sd * e.sd;
-  // The slope's share of the squared standard error; m new specimens at the current proposal
-  // (carried nowhere) dilute it by (n / (n + m))^2 and the scatter's share by n / (n + m).
-  const double slope2 = std::max(0.0, e.standard_error * e.standard_error - scatter2 / n);
-  const auto half = [&](double m) {
-    const double se2 = scatter2 / (n + m) + slope2 * (n / (n + m)) * (n / (n + m));
-    return student_t95(int(n + m) - 1) * std::sqrt(se2) / e.mean;
-  };
+  const auto half = [&](double m) { return half_width_after(e, int(m)); };
   if (half(0) <= half_width) return 0;
   double lo = 0, hi = 1;
   while (half(hi) > half_width) {

@@ -213,6 +213,13 @@ struct BatchPlan {
 };
 BatchPlan plan_batch(const PopulationReport& now, bool correcting,
                      const std::array<double, 4>& tolerance, const BatchPlan& minimum);
+// The batch to run when `wanted` does not fit the budget (`fits`): of each UCS count from the
+// wanted one down to the minimum, with as many tension tests as then fit (down to the minimum's,
+// or fewer if fewer were wanted), the one whose widest interval after it, relative to the band
+// plan_batch aims each property at, is narrowest. The minimum when nothing fits.
+BatchPlan fit_batch(const PopulationReport& now, const std::array<double, 4>& tolerance,
+                    const BatchPlan& wanted, const BatchPlan& minimum,
+                    const std::function<bool(const BatchPlan&)>& fits);
 // The minimum batch of a rock: `realisations` UCS tests (auto: one per core, at least 2), and
 // `tension_per_ucs` times as many tension tests (rock.hpp).
 BatchPlan minimum_batch(const Rock& rock, int workers);

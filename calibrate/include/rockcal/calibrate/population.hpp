@@ -98,5 +98,8 @@ int specimens_needed(double cov, double half_width, int minimum);
 // dilute the slope's share (the specimens carried from other proposals), so this is the count
 // the estimate itself needs, not the count a plain mean of its COV would need.
 int more_specimens_needed(const PopulationEstimate& estimate, double half_width);
+// The relative 95 % half-width of the estimate after m more specimens at the current proposal
+// (the same model as more_specimens_needed); infinite below kMinimumForInterval specimens.
+double half_width_after(const PopulationEstimate& estimate, int more);
 
 }  // namespace rockcal::calibrate
