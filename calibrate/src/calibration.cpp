@@ -283,6 +283,18 @@ BatchPlan minimum_batch(const Rock& rock, int workers) {
   return {ucs, rock.tension_per_ucs * ucs};
 }
 
+// What is left of a property's band once the estimate's own offset is taken out (at least a
+// quarter of it: an estimate near the edge is not chased to an interval of zero width).
+double aimed_half_width(const PopulationReport& r, int k, double tolerance) {
+  return std::max(tolerance - std::fabs(r.relative_error[k]), 0.25 * tolerance);
+}
+
+// TS pinned down and within a quarter of its tolerance: its tension tests only keep the
+// held-out check.
+bool tensile_settled(const PopulationReport& r, double tolerance) {
+  return r.pinned[1] && !needs_correction(r, 1, tolerance);
+}
+
 BatchPlan plan_batch(const PopulationReport& now, bool correcting,
                      const std::array<double, 4>& tolerance, const BatchPlan& minimum) {
   if (correcting) return minimum;
@@ -290,14 +302,10 @@ BatchPlan plan_batch(const PopulationReport& now, bool correcting,
   // With TS pinned down, tension tests only keep the held-out check (one per UCS test): at the
   // end of a strong rock's calibration UCS binds, and the minimum's five tension tests per UCS
   // test took a sixth of each batch (granite, w/d 45: 10 x 4.9 s beside 2 x 41 s).
-  if (now.pinned[1] && !needs_correction(now, 1, tolerance[1]))
-    plan.tension = std::min(minimum.tension, minimum.ucs);
+  if (tensile_settled(now, tolerance[1])) plan.tension = std::min(minimum.tension, minimum.ucs);
   for (int k = 0; k < 4; ++k) {
     if (now.pinned[k]) continue;
-    // What is left of the band once the estimate's own offset is taken out (at least a quarter
-    // of it: an estimate near the edge is not chased to an interval of zero width).
-    const double half =
-        std::max(tolerance[k] - std::fabs(now.relative_error[k]), 0.25 * tolerance[k]);
+    const double half = aimed_half_width(now, k, tolerance[k]);
     const int more = more_specimens_needed(now.estimate[k], half);
     if (k == 1)
       plan.tension = std::max(plan.tension, more);
@@ -318,8 +326,7 @@ BatchPlan fit_batch(const PopulationReport& now, const std::array<double, 4>& to
   const auto widest = [&](const BatchPlan& p) {
     double worst = 0.0;
     for (int k = 0; k < 4; ++k) {
-      const double band =
-          std::max(tolerance[k] - std::fabs(now.relative_error[k]), 0.25 * tolerance[k]);
+      const double band = aimed_half_width(now, k, tolerance[k]);
       worst = std::max(worst, half_width_after(now.estimate[k], k == 1 ? p.tension : p.ucs) / band);
     }
     return worst;
@@ -521,7 +528,7 @@ CalibrationReport calibrate_rock(const CalibrationRequest& req) {
         // estimate rests on specimens run at it, not only on specimens carried to it. A large
         // one is first seen with the minimum batch.
         // A pinned, settled TS keeps plan_batch's held-out share of tension tests.
-        const bool ts_settled = wanted.tension < minimum.tension;
+        const bool ts_settled = tensile_settled(rec.estimate, tol[1]);
         plan = rec.estimate.within
                    ? BatchPlan{std::max(minimum.ucs, wanted.ucs / 2),
                                ts_settled ? wanted.tension

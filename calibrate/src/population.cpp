@@ -174,6 +174,8 @@ double half_width_after(const PopulationEstimate& e, int more) {
   if (!(e.mean > 0.0) || n + m < kMinimumForInterval || !std::isfinite(e.standard_error))
     return std::numeric_limits<double>::infinity();
   const double scatter2 = e.sd * e.sd;
+  // The slope's share of the squared standard error; m new specimens at the current proposal
+  // (carried nowhere) dilute it by (n / (n + m))^2 and the scatter's share by n / (n + m).
   const double slope2 = std::max(0.0, e.standard_error * e.standard_error - scatter2 / n);
   const double se2 = scatter2 / (n + m) + slope2 * (n / (n + m)) * (n / (n + m));
   return student_t95(int(n + m) - 1) * std::sqrt(se2) / e.mean;
