@@ -5,14 +5,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
 
 #include "../calibrate/src/batch_internal.hpp"
 #include "rockcal/calibrate/calibration.hpp"
 #include "rockcal/calibrate/lab_values.hpp"
+#include "rockcal/calibrate/regression_data.hpp"
 #include "rockcal/calibrate/run_cache.hpp"
 #include "rockcal/calibrate/scene.hpp"
+#include "rockcal/db/run_store.hpp"
+#include "temporary_store.hpp"
 
 namespace rockcal::calibrate {
 namespace {
@@ -127,6 +131,59 @@ TEST(LabTests, ACalibrationAgainstABtsInvertsTheBrazilianRelation) {
   // TS = t (a ln k* + b): the same micro-parameters predict the relation's BTS.
   const regress::MicroParameters m{2.0, 20.0, 10.0, 50.0};
   EXPECT_NEAR(regress::predict(bts, m, 35.0).ts_MPa, 10.0 * (-0.16 * std::log(2.0) + 0.61), 1e-12);
+}
+
+TEST(LabTests, RunsStoredBeforeTheTableAreReadAsBefore) {
+  // A build before the lab-test table hashed the test's number into the key and wrote it into
+  // the inputs ("test 0"); its kind column already held the word. Such runs keep their keys
+  // (each holds its build's code version, so no other build looks one up), and what reads a
+  // study's runs reads them by kind and results: the relations' data from a study of old runs
+  // are those of the same runs stored by this build.
+  rockcal::testing::TemporaryStore tmp("old_keys");
+  db::RunStore store(tmp.path());
+  const std::map<std::string, double> micro = {
+      {"k_star", 2.5}, {"E_star_GPa", 11.4}, {"t_MPa", 7.1}, {"c_MPa", 28.2}, {"phi_b_deg", 25.0}};
+  Scene scene;
+  auto add = [&](long study, std::string key, LabTestKind kind, const std::string& inputs,
+                 std::map<std::string, double> results) {
+    db::RunRecord r;
+    r.key = std::move(key);
+    r.kind = solver::lab_test(kind).name;
+    r.inputs = inputs;
+    r.seed = 1;
+    r.code_version = "0.1.0-old";
+    r.host = "here";
+    r.status = "completed";
+    r.steps = 1000;
+    r.results = micro;
+    r.results.insert(results.begin(), results.end());
+    ASSERT_TRUE(store.insert(r));
+    store.add_to_study(study, r.key);
+  };
+  const std::map<std::string, double> ucs = {{"UCS_MPa", 50.2}, {"E_GPa", 11.0}, {"nu", 0.2}};
+  const std::map<std::string, double> tension = {{"TS_MPa", 4.1}};
+  const long old_study = store.create_study("sweep/old", "");
+  add(old_study, "old-ucs", LabTestKind::kUniaxialCompression, "[test]\ntest 0\n", ucs);
+  add(old_study, "old-tension", LabTestKind::kDirectTension, "[test]\ntest 1\n", tension);
+  const long new_study = store.create_study("sweep/new", "");
+  add(new_study, lab_run_key(scene, LabTestKind::kUniaxialCompression),
+      LabTestKind::kUniaxialCompression, canonical_inputs(scene), ucs);
+  add(new_study, lab_run_key(scene, LabTestKind::kDirectTension), LabTestKind::kDirectTension,
+      canonical_inputs(scene), tension);
+  EXPECT_NE(lab_run_key(scene, LabTestKind::kUniaxialCompression), "old-ucs");
+
+  const RegressionData old_data = regression_data(store, old_study);
+  const RegressionData new_data = regression_data(store, new_study);
+  EXPECT_EQ(old_data.lab_values, 2);
+  EXPECT_EQ(old_data.skipped, 0);
+  for (std::size_t r = 0; r < old_data.relations.size(); ++r) {
+    EXPECT_EQ(old_data.relations[r].x, new_data.relations[r].x) << "relation " << r;
+    EXPECT_EQ(old_data.relations[r].y, new_data.relations[r].y) << "relation " << r;
+  }
+  ASSERT_EQ(old_data.relations[2].y.size(), 1u);  // TS/t from the old tension run
+  EXPECT_DOUBLE_EQ(old_data.relations[2].y[0], 4.1 / 7.1);
+  ASSERT_EQ(old_data.relations[3].y.size(), 1u);  // UCS/c from the old UCS run
+  EXPECT_DOUBLE_EQ(old_data.relations[3].y[0], 50.2 / 28.2);
 }
 
 }  // namespace
