@@ -142,7 +142,8 @@ TEST(StabilityGrid, TheQuasiStaticCheckFiresAtTenThousandPerSecond) {
   EXPECT_GT(slow.transit_ratio, 0.0);
 }
 
-TEST(Instability, TooLargeATimestepStopsWithAReason) {
+// Two bonded disks stepped at ~30x their stable timestep.
+World overstepped_pair(int threads) {
   World w;
   w.particles.add(0, 0, 1e-3, 2650);
   w.particles.add(2e-3, 0, 1e-3, 2650);
@@ -150,12 +151,31 @@ TEST(Instability, TooLargeATimestepStopsWithAReason) {
   fj.tensile_strength = fj.cohesion = 1e30;
   w.joints.add(0, 1, 1e-3, 1e-3, fj);
   w.particles.vx[1] = 0.01;
-  w.fixed_timestep = 1e-5;  // ~30x the stable step
+  w.fixed_timestep = 1e-5;
   w.speed_limit = 100;
+  w.control.threads = threads;
+  return w;
+}
+
+TEST(Instability, TooLargeATimestepStopsWithAReason) {
+  World w = overstepped_pair(1);
   const bool ok = w.run(20000);
   EXPECT_FALSE(ok);
   EXPECT_EQ(w.failure_status, RunStatus::kUnstable);
   EXPECT_NE(w.failure_message.find("instability"), std::string::npos) << w.failure_message;
+}
+
+TEST(Instability, ATeamStopsAtTheStepAndWithTheReasonOfOneThread) {
+  // Two threads run the steps in one parallel region, with the health check every 64 steps
+  // inside it: they stop where one thread does, with the same message.
+  World one = overstepped_pair(1), two = overstepped_pair(2);
+  EXPECT_FALSE(one.run(20000));
+  EXPECT_FALSE(two.run(20000));
+  EXPECT_EQ(one.failure_status, RunStatus::kUnstable);
+  EXPECT_EQ(two.failure_status, one.failure_status);
+  EXPECT_EQ(two.failure_message, one.failure_message);
+  EXPECT_EQ(two.step_count, one.step_count);
+  EXPECT_LT(one.step_count, 20000);
 }
 
 TEST(BadInput, ClearErrorsNamingTheKey) {

@@ -135,8 +135,8 @@ void FlatJointSet::forces_pass(const BondStep& step) {
   // thread the same joints as in flat_joint_kinematics, so it reads only what it wrote there.
 #pragma omp for schedule(static) nowait
   for (std::size_t k = 0; k < n; ++k) advance_joint<kLog>(k, kin[k], step, nt, ns, scratch.cracks);
-  scratch.tensile_breaks = nt;
-  scratch.shear_breaks = ns;
+  scratch.tensile_breaks += nt;
+  scratch.shear_breaks += ns;
 }
 
 template <bool kLog>
@@ -173,8 +173,8 @@ void FlatJointSet::by_block(const BondStep& step) {
   advance_damaged_joints(view, scratch.rest.data(), scratch.rest.size(), scratch.scalar);
   for (const std::int32_t k : scratch.scalar)
     advance_joint<kLog>(std::size_t(k), kinematics[std::size_t(k)], step, nt, ns, scratch.cracks);
-  scratch.tensile_breaks = nt;
-  scratch.shear_breaks = ns;
+  scratch.tensile_breaks += nt;
+  scratch.shear_breaks += ns;
 }
 
 void FlatJointSet::advance(const BondStep& step) {

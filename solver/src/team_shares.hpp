@@ -88,9 +88,21 @@ class TeamSplit {
   // Serial, after each step: every kWindow steps, moves the shares half the way towards those
   // that would have given every thread the same busy time.
   void step_done() {
-    const std::size_t team = busy_.size();
-    if (team < 2 || ++steps_ < kWindow) return;
+    if (busy_.size() < 2 || ++steps_ < kWindow) return;
     steps_ = 0;
+    rebalance();
+  }
+  // For a team that runs several steps in one region (World::run_in_team): the steps it may run
+  // before the next rebalance is due; then rebalance() at each due step (serially, between two
+  // barriers) and count_steps() for all it ran.
+  int steps_before_rebalance() const { return kWindow - steps_; }
+  void count_steps(long steps) { steps_ = int((steps_ + steps) % kWindow); }
+
+  // Moves the shares half the way towards those that would have equalised the busy times of the
+  // window just ended, and starts a new window.
+  void rebalance() {
+    const std::size_t team = busy_.size();
+    if (team < 2) return;
     std::vector<double> speed(team);
     double total = 0.0;
     for (std::size_t t = 0; t < team; ++t) {

@@ -40,7 +40,9 @@ void Particles::add(double px, double py, double r, double density) {
 }
 
 void World::finish_contacts() {
-  // Serial: per-thread break counts and crack events merged in a fixed order.
+  // Serial: per-thread break counts and crack events merged in a fixed order. A team that runs
+  // several steps in one region (run_in_team) merges them at its end, so the events are ordered
+  // by step first, then by bond and element: the order of a merge after every step.
   std::size_t before = cracks.size();
   for (ThreadScratch& t : scratch_) {
     tensile_breaks += t.tensile_breaks;
@@ -53,6 +55,7 @@ void World::finish_contacts() {
   }
   if (cracks.size() > before)
     std::sort(cracks.begin() + before, cracks.end(), [](const CrackEvent& a, const CrackEvent& b) {
+      if (a.step != b.step) return a.step < b.step;
       return a.bond_index != b.bond_index ? a.bond_index < b.bond_index : a.element < b.element;
     });
 }
@@ -222,17 +225,20 @@ void World::gather_and_integrate() {
   scratch_[omp_get_thread_num()].max_disp_sq = max_sq;
 }
 
-void World::finish_step(bool integrated) {
+void World::clear_wall_loads() {
   for (const Wall& w : walls)
     for (std::int32_t i : w.near) wall_fx_[i] = wall_fy_[i] = 0.0;
   for (const RingWall& ring : rings)
     for (std::int32_t i : ring.near) wall_fx_[i] = wall_fy_[i] = 0.0;
-  if (!integrated) return;
+}
+
+double World::team_max_disp_sq(int team) const {
   double max_sq = 0.0;
-  // Zeroed after reading: a team smaller than scratch_ (nested parallelism disabled) leaves no
-  // stale maximum behind.
-  for (ThreadScratch& t : scratch_) max_sq = std::max(max_sq, t.max_disp_sq), t.max_disp_sq = 0.0;
-  max_disp_sq_ = max_sq;
+  for (int t = 0; t < team; ++t) max_sq = std::max(max_sq, scratch_[std::size_t(t)].max_disp_sq);
+  return max_sq;
+}
+
+void World::advance_clock() {
   time += timestep;
   for (Wall& w : walls) {
     w.position += w.velocity * timestep;
@@ -240,49 +246,134 @@ void World::finish_step(bool integrated) {
   }
 }
 
+void World::finish_step(bool integrated) {
+  clear_wall_loads();
+  if (!integrated) return;
+  max_disp_sq_ = team_max_disp_sq(int(scratch_.size()));
+  // Zeroed after reading: a team smaller than scratch_ (nested parallelism disabled) leaves no
+  // stale maximum behind.
+  for (ThreadScratch& t : scratch_) t.max_disp_sq = 0.0;
+  advance_clock();
+}
+
 template <bool kIntegrate>
-void World::step_body() {
+void World::step_body(long step_no) {
   // Called by every thread of the step's parallel region (or once, serially). Two
-  // synchronisations: the end of the contact loops and the end of the region.
-  split_.body_starts();
+  // synchronisations: the end of the contact loops and the end of the step (the region's join,
+  // or run_in_team's barrier).
   std::size_t offset = 0;
   for_each_set(bond_sets(), [&](auto& set) {
-    set.advance(BondStep{particles, timestep, step_count, contributions_.data(),
+    set.advance(BondStep{particles, timestep, step_no, contributions_.data(),
                          first_entry_.data() + offset, second_entry_.data() + offset,
                          scratch_.data(), &split_, control.record_cracks, vector_kernel_});
     offset += set.size();
   });
   linear_forces();  // its implicit barrier also closes the bond sets' nowait loops
   gather_and_integrate<kIntegrate>();
-  split_.body_ends();
+}
+
+void World::start_team(int threads) {
+  if (int(scratch_.size()) != threads) scratch_.resize(threads);
+  split_.resize(threads);
+  vector_kernel_ = intact_joint_kernel_enabled();
 }
 
 template <bool kIntegrate>
 void World::run_step_body() {
-  const int threads = control.threads;
-  if (int(scratch_.size()) != threads) scratch_.resize(threads);
-  split_.resize(threads);
-  vector_kernel_ = intact_joint_kernel_enabled();
+  start_team(control.threads);
   wall_forces();  // serial and cheap; depends on positions only
   // Always open the step's own region, even for one thread (the if clause then makes it a team of
   // one at almost no cost): the orphaned worksharing loops bind to the innermost region, so
   // without it a world stepped inside a caller's parallel region (a worker pool) would split its
   // loops across the caller's threads and index scratch_ past its end.
-#pragma omp parallel num_threads(threads) if (threads > 1)
-  step_body<kIntegrate>();
+#pragma omp parallel num_threads(control.threads) if (control.threads > 1)
+  {
+    split_.body_starts();
+    step_body<kIntegrate>(step_count);
+    split_.body_ends();
+  }
   split_.step_done();
   finish_contacts();
   finish_step(kIntegrate);
 }
 
-bool World::needs_rebuild() const {
+bool World::run_in_team(long n) {
+  // n steps in one parallel region: each step's fork and join become one barrier, and the serial
+  // bookkeeping between steps (the walls' loads and motion, the clock) goes to thread 0 inside
+  // its timed body, where the team split (team_shares.hpp) gives it fewer grains and joints for
+  // it. Every thread decides from the same numbers whether the step ends in a serial section
+  // (a neighbour-list rebuild, the health check every 64 steps, the split's rebalance), so all
+  // take the same branch. Break counts and crack events are merged at the end (finish_contacts).
+  // Each thread writes the same state as in step(): the results are the same bit for bit.
+  const int threads = control.threads;
+  start_team(threads);
+  const long first_step = step_count;
+  const int rebalance_in = split_.steps_before_rebalance();
+  bool failed = false, loads_cleared = true;
+  // The walls' largest move since the build, as thread 0 left it before the step's last barrier:
+  // read by every thread for the rebuild decision, which a rebuild in the serial section resets.
+  double wall_move = 0.0;
+  long done = 0;
+#pragma omp parallel num_threads(threads)
+  {
+    const int me = omp_get_thread_num(), team = omp_get_num_threads();
+    for (long s = 0; s < n; ++s) {
+      split_.body_starts();
+      if (me == 0) {
+        if (!loads_cleared) clear_wall_loads();
+        wall_forces();  // read by the gather, after the contact loops' barrier
+      }
+      step_body<true>(first_step + s);
+      if (me == 0) {
+        advance_clock();
+        ++step_count;
+        wall_move = largest_wall_move();
+      }
+      split_.body_ends();
+#pragma omp barrier
+      const double max_sq = team_max_disp_sq(team);
+      const long after = first_step + s + 1;
+      const bool last = s + 1 == n;
+      const bool rebuild_due = !last && needs_rebuild(max_sq, wall_move);
+      const bool health_due = (after & 63) == 0;
+      const bool rebalance_due = team == threads &&
+                                 (s + 1 - rebalance_in) % TeamSplit::kWindow == 0 &&
+                                 s + 1 >= rebalance_in;
+      if (rebuild_due || health_due || rebalance_due || last) {
+#pragma omp single
+        {
+          clear_wall_loads();
+          loads_cleared = true;
+          max_disp_sq_ = max_sq;
+          done = s + 1;
+          if (health_due && !healthy()) failed = true;
+          if (!failed && rebuild_due) failed = !prepare();
+          if (rebalance_due) split_.rebalance();
+        }
+        if (failed) break;
+      } else if (me == 0) {
+        loads_cleared = false;
+      }
+    }
+  }
+  split_.count_steps(done);
+  for (ThreadScratch& t : scratch_) t.max_disp_sq = 0.0;
+  finish_contacts();
+  return !failed;
+}
+
+double World::largest_wall_move() const {
+  double wall_move = 0.0;
+  for (const Wall& w : walls) wall_move = std::max(wall_move, w.moved_since_build);
+  return wall_move;
+}
+
+bool World::needs_rebuild(double max_disp_sq, double wall_move) const {
   if (!built_) return true;
   // A pair missing from the list was at least `skin` apart at the build; two particles each
   // moving d close that by 2d, a wall moving m and a particle moving d by m + d. Rebuild before
   // either can reach the skin.
-  double wall_move = 0.0;
-  for (const Wall& w : walls) wall_move = std::max(wall_move, w.moved_since_build);
-  return std::sqrt(max_disp_sq_) + wall_move > 0.5 * skin;
+  return std::sqrt(max_disp_sq) + wall_move > 0.5 * skin;
 }
 
 void World::rebuild() {
@@ -441,7 +532,7 @@ double World::compute_stable_timestep() {
 }
 
 bool World::prepare() {
-  if (needs_rebuild()) {
+  if (needs_rebuild(max_disp_sq_, largest_wall_move())) {
     // Something moved far: make sure it is not a blow-up before building on it.
     if (built_ && !healthy()) return false;
     rebuild();
@@ -491,6 +582,13 @@ bool World::healthy() {
 }
 
 bool World::run(long n) {
+  if (n <= 0) return true;
+  // Several threads (not inside a caller's parallel region, which would make them a team of
+  // one): the whole run in one region.
+  if (control.threads > 1 && !omp_in_parallel() && failure_status == RunStatus::kCompleted) {
+    if (!prepare()) return false;
+    return run_in_team(n);
+  }
   for (long s = 0; s < n; ++s) {
     step();
     if (failure_status != RunStatus::kCompleted) return false;

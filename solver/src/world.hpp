@@ -6,7 +6,9 @@
 // contact laws, each contact writing only its own force slot (parallel) -> per-particle gather of
 // slots in a fixed CSR order (parallel) -> walls (serial) -> central-difference integration with
 // local damping (parallel). Slots + fixed-order gather make results independent of the thread
-// count. Bond breaks are collected per thread and sorted by (bond, element) before logging.
+// count. Bond breaks are collected per thread and sorted by (step, bond, element) before logging.
+// run(n) with several threads runs the n steps in one parallel region (run_in_team), with the
+// serial part of each step inside it.
 #pragma once
 
 #include <cstdint>
@@ -126,17 +128,23 @@ class World {
   void wall_forces();
   void finish_contacts();
   void finish_step(bool integrated);
-  bool prepare();  // rebuild if needed; false on blow-up
+  void clear_wall_loads();  // zeroes wall_fx_/wall_fy_ on the near-lists
+  void advance_clock();     // time and the walls' positions, one step on
+  double team_max_disp_sq(int team) const;
+  void start_team(int threads);
+  bool run_in_team(long n);  // run(n) with a team of control.threads > 1
+  bool prepare();            // rebuild if needed; false on blow-up
   template <bool kIntegrate>
   void gather_and_integrate();
   template <bool kIntegrate>
-  void step_body();
+  void step_body(long step_no);
   template <bool kIntegrate>
   void run_step_body();
 
   std::vector<ThreadScratch> scratch_{1};
-  TeamSplit split_;  // the four-wide passes' shares of the team
-  bool needs_rebuild() const;
+  TeamSplit split_;                  // the four-wide passes' shares of the team
+  double largest_wall_move() const;  // since the build
+  bool needs_rebuild(double max_disp_sq, double wall_move) const;
 
   // What each contact (bond sets first, then linear pairs) does to each of its particles
   // (Contribution, bond_step.hpp).
