@@ -1,6 +1,9 @@
 // The step's team split (solver/src/team_shares.hpp): shares that tile each range, start on the
 // alignment the four-wide passes need, and follow the threads' measured speed.
 #include <gtest/gtest.h>
+#include <omp.h>
+
+#include <vector>
 
 #include "team_shares.hpp"
 
@@ -75,6 +78,28 @@ TEST(TeamSplit, ATeamOfAnotherSizeGetsEvenShares) {
   // A world stepped inside a caller's parallel region runs as a team of one, or a caller's team.
   EXPECT_EQ(split.share_of(100, 1, 0, 1), std::make_pair(std::size_t(0), std::size_t(100)));
   EXPECT_EQ(split.share_of(100, 4, 1, 4), std::make_pair(std::size_t(24), std::size_t(48)));
+}
+
+TEST(TeamBarrier, NoThreadPassesBeforeAllArriveAndEachSeesTheOthersWrites) {
+  // Two threads meet 10 000 times (the test suite's OMP_WAIT_POLICY=passive makes each wait
+  // sleep); between two meetings each writes its own round number with a plain store. After a
+  // meeting every thread must read every other's number of that round: a thread that ran ahead
+  // would have written the next one, a write not yet visible would show the previous one.
+  constexpr int kTeam = 2, kRounds = 5000;
+  TeamBarrier barrier;
+  std::vector<long> round(kTeam * 16, -1);  // one cache line apart
+  std::vector<int> wrong(kTeam, 0);
+#pragma omp parallel num_threads(kTeam)
+  {
+    const int me = omp_get_thread_num(), team = omp_get_num_threads();
+    for (long r = 0; r < kRounds; ++r) {
+      round[std::size_t(me) * 16] = r;
+      barrier.wait(team);
+      for (int t = 0; t < team; ++t) wrong[std::size_t(me)] += round[std::size_t(t) * 16] != r;
+      barrier.wait(team);
+    }
+  }
+  for (int t = 0; t < kTeam; ++t) EXPECT_EQ(wrong[std::size_t(t)], 0) << "thread " << t;
 }
 
 }  // namespace

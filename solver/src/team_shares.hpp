@@ -26,6 +26,8 @@
 #include <utility>
 #include <vector>
 
+#include "team_barrier.hpp"
+
 namespace rockcal::solver {
 
 class TeamSplit {
@@ -73,15 +75,15 @@ class TeamSplit {
     Busy& b = mine();
     b.seconds += std::chrono::duration<double>(Clock::now() - b.since).count();
   }
-  // A team barrier whose wait does not count as busy.
-  void barrier() {
+  // The team's barrier (team_barrier.hpp), whose wait does not count as busy.
+  void barrier(TeamBarrier& team_barrier) {
     if (!timing()) {
-#pragma omp barrier
+      team_barrier.wait(omp_get_num_threads());
       return;
     }
     Busy& b = mine();
     const auto arrived = Clock::now();
-#pragma omp barrier
+    team_barrier.wait(omp_get_num_threads());
     b.seconds -= std::chrono::duration<double>(Clock::now() - arrived).count();
   }
 

@@ -128,7 +128,7 @@ void World::linear_forces() {
                                   mu};
     const auto [begin, end] = split_.share(n);
     for (std::size_t k = advance_linear_contacts(view, begin, end); k < end; ++k) advance(k);
-    split_.barrier();
+    split_.barrier(team_barrier_);
     return;
   }
 #pragma omp for schedule(static)
@@ -330,7 +330,7 @@ bool World::run_in_team(long n) {
         wall_move = largest_wall_move();
       }
       split_.body_ends();
-#pragma omp barrier
+      team_barrier_.wait(team);
       const double max_sq = team_max_disp_sq(team);
       const long after = first_step + s + 1;
       const bool last = s + 1 == n;

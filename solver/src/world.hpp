@@ -143,6 +143,7 @@ class World {
 
   std::vector<ThreadScratch> scratch_{1};
   TeamSplit split_;                  // the four-wide passes' shares of the team
+  TeamBarrier team_barrier_;         // where the team meets twice a step
   double largest_wall_move() const;  // since the build
   bool needs_rebuild(double max_disp_sq, double wall_move) const;
 
