@@ -33,10 +33,16 @@ std::uint64_t hash(const LabResult& r) {
   return h;
 }
 
-TEST(Determinism, ThreadCountAndRepetitionDoNotChangeTheResult) {
+// The specimen the thread-count tests share: w/d 8 (~130 grains), seed 42.
+SpecimenOptions small_specimen() {
   SpecimenOptions so;
   so.width_over_d = 8;
   so.seed = 42;
+  return so;
+}
+
+TEST(Determinism, ThreadCountAndRepetitionDoNotChangeTheResult) {
+  const SpecimenOptions so = small_specimen();
   const FlatJointOptions fj;
   RunControl one, two;
   two.threads = 2;
@@ -62,9 +68,7 @@ TEST(Determinism, ThreadCountAndRepetitionDoNotChangeTheResult) {
 TEST(Determinism, OneThreadWorldsInsideACallersParallelRegionAreUnchanged) {
   // A worker pool runs independent one-thread worlds inside its own parallel region; the step's
   // worksharing loops must bind to the world's own region, not split across the pool.
-  SpecimenOptions so;
-  so.width_over_d = 8;
-  so.seed = 42;
+  const SpecimenOptions so = small_specimen();
   const FlatJointOptions fj;
   const RunControl one;
   const Specimen sp = generate_specimen(so, fj, one);
@@ -157,9 +161,7 @@ TEST(Determinism, ATeamOfTwoLogsOneThreadsCracksInTheSameOrder) {
   // Two threads run a test's steps in one parallel region and merge the breaks at its end
   // (World::run_in_team): the crack log is the one-thread log, event for event and bit for bit,
   // and the curve counts the same cracks at every point.
-  SpecimenOptions so;
-  so.width_over_d = 8;
-  so.seed = 42;
+  const SpecimenOptions so = small_specimen();
   const FlatJointOptions fj;
   RunControl control;
   control.record_cracks = true;
