@@ -246,13 +246,17 @@ void World::advance_clock() {
   }
 }
 
-void World::finish_step(bool integrated) {
-  clear_wall_loads();
-  if (!integrated) return;
+void World::take_max_disp_sq() {
   max_disp_sq_ = team_max_disp_sq(int(scratch_.size()));
   // Zeroed after reading: a team smaller than scratch_ (nested parallelism disabled) leaves no
   // stale maximum behind.
   for (ThreadScratch& t : scratch_) t.max_disp_sq = 0.0;
+}
+
+void World::finish_step(bool integrated) {
+  clear_wall_loads();
+  if (!integrated) return;
+  take_max_disp_sq();
   advance_clock();
 }
 
@@ -309,19 +313,20 @@ bool World::run_in_team(long n) {
   start_team(threads);
   const long first_step = step_count;
   const int rebalance_in = split_.steps_before_rebalance();
-  bool failed = false, loads_cleared = true;
+  bool failed = false;
   // The walls' largest move since the build, as thread 0 left it before the step's last barrier:
   // read by every thread for the rebuild decision, which a rebuild in the serial section resets.
   double wall_move = 0.0;
-  long done = 0;
 #pragma omp parallel num_threads(threads)
   {
     const int me = omp_get_thread_num(), team = omp_get_num_threads();
     for (long s = 0; s < n; ++s) {
       split_.body_starts();
       if (me == 0) {
-        if (!loads_cleared) clear_wall_loads();
-        wall_forces();  // read by the gather, after the contact loops' barrier
+        // The last step's wall loads (all zero after a rebuild), then this step's: read by the
+        // gather, after the contact loops' barrier.
+        if (s > 0) clear_wall_loads();
+        wall_forces();
       }
       step_body<true>(first_step + s);
       if (me == 0) {
@@ -332,32 +337,25 @@ bool World::run_in_team(long n) {
       split_.body_ends();
       team_barrier_.wait(team);
       const double max_sq = team_max_disp_sq(team);
-      const long after = first_step + s + 1;
-      const bool last = s + 1 == n;
-      const bool rebuild_due = !last && needs_rebuild(max_sq, wall_move);
-      const bool health_due = (after & 63) == 0;
-      const bool rebalance_due = team == threads &&
-                                 (s + 1 - rebalance_in) % TeamSplit::kWindow == 0 &&
-                                 s + 1 >= rebalance_in;
-      if (rebuild_due || health_due || rebalance_due || last) {
+      const bool rebuild_due = s + 1 < n && needs_rebuild(max_sq, wall_move);
+      const bool health_due = ((first_step + s + 1) & 63) == 0;
+      const bool rebalance_due =
+          (s + 1 - rebalance_in) % TeamSplit::kWindow == 0 && s + 1 >= rebalance_in;
+      if (rebuild_due || health_due || rebalance_due) {
 #pragma omp single
         {
-          clear_wall_loads();
-          loads_cleared = true;
           max_disp_sq_ = max_sq;
-          done = s + 1;
           if (health_due && !healthy()) failed = true;
           if (!failed && rebuild_due) failed = !prepare();
           if (rebalance_due) split_.rebalance();
         }
         if (failed) break;
-      } else if (me == 0) {
-        loads_cleared = false;
       }
     }
   }
-  split_.count_steps(done);
-  for (ThreadScratch& t : scratch_) t.max_disp_sq = 0.0;
+  clear_wall_loads();
+  take_max_disp_sq();
+  split_.count_steps(step_count - first_step);
   finish_contacts();
   return !failed;
 }

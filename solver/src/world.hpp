@@ -131,6 +131,7 @@ class World {
   void clear_wall_loads();  // zeroes wall_fx_/wall_fy_ on the near-lists
   void advance_clock();     // time and the walls' positions, one step on
   double team_max_disp_sq(int team) const;
+  void take_max_disp_sq();  // max_disp_sq_ from the threads' scratch, which it zeroes
   void start_team(int threads);
   bool run_in_team(long n);  // run(n) with a team of control.threads > 1
   bool prepare();            // rebuild if needed; false on blow-up
