@@ -73,6 +73,14 @@ World make_world(const Specimen& sp, const FlatJointOptions& c, const RunControl
     else
       w.joints.add(i, j, ps.radius[i], ps.radius[j], c);
   }
+  if (!joints.empty()) {
+    std::vector<double> length;
+    for (const SmoothJointOptions& joint : joints) {
+      const JointLine inside = joint_line(joint, sp.options, 0.0);
+      length.push_back(std::hypot(inside.bx - inside.ax, inside.by - inside.ay));
+    }
+    w.smooth_joints.tile_areas(length);
+  }
   w.linear = {c.E_star, c.stiffness_ratio, c.friction};
   w.skin = 0.4 * rmin;
   const double span = std::max(sp.options.width, sp.options.height);

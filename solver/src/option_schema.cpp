@@ -98,6 +98,12 @@ const OptionField<J> kJoint[] = {
     }(),
     real<J>("joint", "radius_multiplier", "radius_multiplier", 1.0, 1e-3, 1.0, false,
             &J::radius_multiplier),
+    [] {
+      OptionField<J> f{"joint", "areas_tile_joint", "areas_tile_joint", 1.0, 0.0, 1.0, false, true};
+      f.flag = &J::areas_tile_joint;
+      f.keyed_when_set = true;
+      return f;
+    }(),
 };
 
 const OptionField<L> kLoading[] = {

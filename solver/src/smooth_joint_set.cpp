@@ -50,7 +50,7 @@ void SmoothJointSet::add(std::int32_t i, std::int32_t j, const Particles& p, int
   const SmoothJointOptions& o = g.options;
   // n_j points into piece 2 (the second grain's side).
   const double sign = (p.x[j] - p.x[i]) * g.nx + (p.y[j] - p.y[i]) * g.ny >= 0.0 ? 1.0 : -1.0;
-  const double a = 2.0 * o.radius_multiplier * std::min(p.radius[i], p.radius[j]);
+  const double a = g.area_scale * 2.0 * o.radius_multiplier * std::min(p.radius[i], p.radius[j]);
   first.push_back(i);
   second.push_back(j);
   joint.push_back(segment);
@@ -63,6 +63,19 @@ void SmoothJointSet::add(std::int32_t i, std::int32_t j, const Particles& p, int
   shear.push_back(0.0);
   slip.push_back(0.0);
   state.push_back(bonded && o.bonded ? kJointBonded : kJointNeverBonded);
+}
+
+void SmoothJointSet::tile_areas(const std::vector<double>& length) {
+  std::vector<double> sum(segments.size(), 0.0);
+  for (std::size_t k = 0; k < size(); ++k) sum[std::size_t(joint[k])] += area[k];
+  for (std::size_t s = 0; s < segments.size(); ++s) {
+    JointSegment& g = segments[s];
+    g.area_scale = g.options.areas_tile_joint && sum[s] > 0.0 ? length[s] / sum[s] : 1.0;
+  }
+  for (std::size_t k = 0; k < size(); ++k) {
+    const double f = segments[std::size_t(joint[k])].area_scale;
+    area[k] *= f, normal_stiffness[k] *= f, shear_stiffness[k] *= f;
+  }
 }
 
 void SmoothJointSet::claim(const Particles& p, const std::vector<std::int32_t>& pair_first,

@@ -20,6 +20,9 @@ struct JointSegment {
   double ax, ay, bx, by, nx, ny;
   SmoothJointOptions options;
   double tan_friction, tan_dilation;
+  // The factor on each contact's 2 lambda min(R1, R2) (SmoothJointOptions::areas_tile_joint):
+  // set by tile_areas(), 1 until then and for a joint that keeps PFC2D's areas.
+  double area_scale = 1.0;
 };
 
 struct SmoothJointSet {
@@ -39,6 +42,10 @@ struct SmoothJointSet {
   // The first segment the line between two grain centres crosses (lower index wins where
   // several do, as PFC's dominance), or -1.
   int crossing(double xi, double yi, double xj, double yj) const;
+  // Scales the areas (and Kn, Ks) of the contacts installed on each joint that asks for it so
+  // that they sum to `length[s]`, the joint's length inside the specimen; contacts that come in
+  // later take the same factor. A joint that holds no contact keeps the factor 1.
+  void tile_areas(const std::vector<double>& length);
   // A contact of segment `segment` between particles i and j, at joint gap `initial_gap`.
   void add(std::int32_t i, std::int32_t j, const Particles& p, int segment, bool bonded,
            double initial_gap = 0.0);

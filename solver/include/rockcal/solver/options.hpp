@@ -111,8 +111,14 @@ struct SmoothJointOptions {
   double cohesion = 2.2e6;                     // c_j [Pa] of a bonded joint
   double tensile_strength = 1.0e6;             // sigma_c [Pa] of a bonded joint
   bool bonded = true;                          // false: a clean joint, frictional from the start
-  // lambda: the contact's area is 2 lambda min(R1, R2) per unit depth.
+  // lambda: the contact's area is 2 lambda min(R1, R2) per unit depth (PFC2D's smooth joint).
   double radius_multiplier = 1.0;
+  // true: the contacts' areas scaled, one factor per joint, so that those installed on it sum to
+  // its length inside the specimen, and kn, ks, c_j and sigma_c are per unit area of the joint.
+  // PFC2D's 2 lambda min(R1, R2) of the pairs that cross a joint sum to 1.75-1.82 times its
+  // length (measured at w/d 30-60, docs/joints.md), so with them (false, the default, as PFC2D)
+  // c_j and the joint's stiffness count that many times over in the joint's envelope.
+  bool areas_tile_joint = false;
   std::string validate() const;
 };
 
