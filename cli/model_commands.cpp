@@ -94,8 +94,8 @@ void run_jaeger(const JaegerArgs& a) {
     curve.y.push_back(sigma1(b) / intact);
   }
   write_svg_plot(a.out.file("jaeger.svg"), {curve},
-                 {"Jaeger's plane of weakness: normalised strength", "joint angle beta [deg]",
-                  "sigma_1(beta) / sigma_1 intact", false});
+                 {"Jaeger's plane of weakness, closed form (no DEM): normalised strength",
+                  "joint angle beta [deg]", "sigma_1(beta) / sigma_1 intact", false});
   const double weakest = regress::jaeger_weakest_angle(joint) / kDeg;
   if (a.out.json) {
     std::cout << nlohmann::json{{"weakest_angle_deg", weakest}, {"rows", rows}}.dump(2) << "\n";
@@ -200,14 +200,14 @@ void run_damage(const DamageArgs& a) {
   }
   const std::string crit = a.criterion == "hoek-brown" ? "modified Hoek-Brown" : "Jaeger";
   write_svg_plot(a.out.file("damage_stress.svg"), stress,
-                 {"Statistical damage model (" + crit + "): stress-strain", "axial strain [%]",
-                  "sigma_1 [MPa]", false});
-  write_svg_plot(
-      a.out.file("damage_D.svg"), damage,
-      {"Statistical damage model (" + crit + "): damage D", "axial strain [%]", "D", false});
-  write_svg_plot(
-      a.out.file("damage_rate.svg"), rate,
-      {"Statistical damage model (" + crit + "): dD/d eps", "axial strain [%]", "dD/d eps", false});
+                 {"Statistical damage model (" + crit + "), closed form (no DEM): stress-strain",
+                  "axial strain [%]", "sigma_1 [MPa]", false});
+  write_svg_plot(a.out.file("damage_D.svg"), damage,
+                 {"Statistical damage model (" + crit + "), closed form (no DEM): damage D",
+                  "axial strain [%]", "D", false});
+  write_svg_plot(a.out.file("damage_rate.svg"), rate,
+                 {"Statistical damage model (" + crit + "), closed form (no DEM): dD/d eps",
+                  "axial strain [%]", "dD/d eps", false});
   if (a.out.json) {
     std::cout << nlohmann::json{{"criterion", crit}, {"rows", rows}}.dump(2) << "\n";
   } else {
@@ -263,9 +263,10 @@ void run_dynamic(const DynamicArgs& a) {
       std::cout << fmt::format("{:11.1f}  {:8.4f}  {:6.4f}  {:6.3f}  {:6.3f}  {:11.3f}\n", b, J,
                                law.A, law.B, law.C, regress::dynamic_increase_factor(10.0, law));
   }
-  write_svg_plot(a.out.file("dynamic.svg"), series,
-                 {"Dynamic strength of jointed rock (normalised by intact static UCS)",
-                  "strain rate [1/s]", "sigma_ud(beta) / sigma_us", true});
+  write_svg_plot(
+      a.out.file("dynamic.svg"), series,
+      {"Dynamic strength model, closed form (no DEM): sigma_ud(beta) / intact static UCS",
+       "strain rate [1/s]", "sigma_ud(beta) / sigma_us", true});
   std::vector<Series> laws;
   for (const auto& c : regress::rate_law_curves(a.rate_min, a.rate_max, a.points, a.ucs))
     laws.push_back({c.name, c.rate, c.dif});
