@@ -15,6 +15,9 @@
 #include "scene_file.hpp"
 
 namespace rockcal::cli {
+namespace {
+nlohmann::json finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
+}  // namespace
 
 void add_damage_verify_flags(CLI::App& c, DamageVerifyFlags& f) {
   c.add_option("--verify", f.scene,
@@ -67,7 +70,16 @@ int run_damage_verify(const DamageVerifyFlags& f, std::optional<std::vector<doub
                       {"ucs_MPa", v.intact_ucs_MPa},
                       {"specimens", v.intact_specimens}};
   report["strain_parameter_k"] = v.strain_parameter;
-  report["k_from"] = k ? "--k" : "the intact specimens' peaks";
+  report["k_from"] = v.k_from;
+  report["intact_m"] = 1.0 / std::log(1.0 + v.strain_parameter);
+  report["intact_F0_MPa"] =
+      std::pow(1.0 / std::log(1.0 + v.strain_parameter), std::log(1.0 + v.strain_parameter)) *
+      (1.0 + v.strain_parameter) * v.intact_ucs_MPa;
+  report["intact_curve_fit"] = {{"m", finite(v.intact_fit.m)},
+                                {"F0_MPa", finite(v.intact_fit.F0)},
+                                {"rms_MPa", finite(v.intact_fit.rms)},
+                                {"points", v.intact_fit.points},
+                                {"specimens", v.intact_curve.specimens}};
   report["envelope"] = {{"cohesion_MPa", v.envelope.cohesion},
                         {"friction_angle_deg", v.envelope.friction_angle * deg}};
   for (const calibrate::DemCurve& c : v.runs) {
@@ -82,15 +94,22 @@ int run_damage_verify(const DamageVerifyFlags& f, std::optional<std::vector<doub
     const char* colour = colours[a % 10];
     for (const auto& q : p.curve)
       csv << "model," << p.beta_deg << ",," << q.strain << ',' << q.stress << '\n';
-    bool first = true;
-    for (const calibrate::DemCurve& c : v.runs) {
-      if (c.beta_deg != p.beta_deg) continue;
-      Series s{first ? fmt::format("DEM, beta {:g}", p.beta_deg) : "", {}, {}, false, colour};
-      for (std::size_t i = 0; i < c.strain.size(); ++i)
-        s.x.push_back(100 * c.strain[i]), s.y.push_back(c.stress_MPa[i]);
-      plot.push_back(std::move(s));
-      first = false;
+    // The DEM's mean curve (solid) between the lowest and highest specimen (thin, the band).
+    const calibrate::MeanCurve& mc = p.dem_curve;
+    for (std::size_t i = 0; i < mc.strain.size(); ++i)
+      csv << "dem_mean," << p.beta_deg << ",," << mc.strain[i] << ',' << mc.mean_MPa[i] << '\n'
+          << "dem_low," << p.beta_deg << ",," << mc.strain[i] << ',' << mc.low_MPa[i] << '\n'
+          << "dem_high," << p.beta_deg << ",," << mc.strain[i] << ',' << mc.high_MPa[i] << '\n';
+    Series mean{
+        fmt::format("DEM mean of {}, beta {:g}", mc.specimens, p.beta_deg), {}, {}, false, colour};
+    Series low{"", {}, {}, false, colour}, high{"", {}, {}, false, colour};
+    for (std::size_t i = 0; i < mc.strain.size(); ++i) {
+      mean.x.push_back(100 * mc.strain[i]), mean.y.push_back(mc.mean_MPa[i]);
+      low.x.push_back(100 * mc.strain[i]), low.y.push_back(mc.low_MPa[i]);
+      high.x.push_back(100 * mc.strain[i]), high.y.push_back(mc.high_MPa[i]);
     }
+    plot.push_back(std::move(mean));
+    if (mc.specimens > 1) plot.push_back(std::move(low)), plot.push_back(std::move(high));
     Series m{fmt::format("model, beta {:g}", p.beta_deg), {}, {}, false, colour, true};
     for (const auto& q : p.curve) m.x.push_back(100 * q.strain), m.y.push_back(q.stress);
     plot.push_back(std::move(m));
@@ -104,33 +123,47 @@ int run_damage_verify(const DamageVerifyFlags& f, std::optional<std::vector<doub
          {"model_failure_strain", p.model.failure_strain},
          {"model_E_beta_GPa", p.model.deformation_modulus / 1e3},
          {"model_m", p.model.m},
-         {"model_F0", p.model.F0}});
+         {"model_F0", p.model.F0},
+         {"curve_specimens", p.dem_curve.specimens},
+         {"curve_rms_over_peak", finite(p.score.rms_over_peak)},
+         {"curve_peak_strain_error", finite(p.score.peak_strain_error)},
+         {"curve_points", p.score.points}});
   }
   csv.close();
   report["peak_r_squared"] = v.peak_r_squared;
   report["peak_aarep_percent"] = 100 * v.peak_aarep;
+  report["mean_curve_rms_over_peak"] = finite(v.mean_curve_rms);
   write_output_file(out_dir + "/damage_verify.json", report.dump(2) + "\n");
   write_svg_plot(out_dir + "/damage_verify.svg", plot,
-                 {"Statistical damage model (dashed) beside the DEM's jointed specimens",
+                 {"Statistical damage model (dashed) beside the DEM's mean curves and bands",
                   "axial strain [%]", "axial stress [MPa]", false});
   if (json) {
     std::cout << report.dump(2) << "\n";
   } else {
+    // The extremum method on the intact rock: m = 1/ln(1 + k), F0 = m^(1/m) (1 + k) UCS.
+    const double m = 1.0 / std::log(1.0 + v.strain_parameter);
+    const double F0 = std::pow(m, 1.0 / m) * (1.0 + v.strain_parameter) * v.intact_ucs_MPa;
     std::cout << fmt::format(
         "rockcal damage --verify: {} (w/d {:g}, {} seed(s) per angle); intact E {:.4g} GPa, nu "
-        "{:.3f}, UCS {:.4g} MPa ({} specimens), k {:.3f} ({}); joint c_j {:.3g} MPa, phi_j "
-        "{:.1f} deg\n",
+        "{:.3f}, UCS {:.4g} MPa ({} specimens); k {:.3f} from {}: m {:.3f}, F0 {:.4g} MPa "
+        "(least squares on the intact mean curve: m {:.3f}, F0 {:.4g} MPa, RMS {:.3g} MPa); joint "
+        "c_j {:.3g} MPa, phi_j {:.1f} deg\n",
         scene.source, scene.specimen.width_over_d, f.seeds, v.intact_E_GPa, v.intact_nu,
-        v.intact_ucs_MPa, v.intact_specimens, v.strain_parameter,
-        k ? "--k" : "from the intact peaks", v.envelope.cohesion, v.envelope.friction_angle * deg);
-    std::cout << "   beta   DEM peak [MPa]  at strain   model peak  at strain   diff\n";
+        v.intact_ucs_MPa, v.intact_specimens, v.strain_parameter, v.k_from, m, F0, v.intact_fit.m,
+        v.intact_fit.F0, v.intact_fit.rms, v.envelope.cohesion, v.envelope.friction_angle * deg);
+    std::cout << "   beta   DEM peak [MPa]  at strain   model peak  at strain   diff    curve RMS "
+                 "/ peak  peak strain\n";
     for (const calibrate::DamageAngle& p : v.angles)
       std::cout << fmt::format(
-          "  {:5g}   {:>8.4g}        {:>8.3e}   {:>8.4g}    {:>8.3e}   {:>+6.1f} %\n", p.beta_deg,
-          p.dem_peak_MPa, p.dem_peak_strain, p.model.failure_stress, p.model.failure_strain,
-          p.specimens ? 100 * (p.model.failure_stress / p.dem_peak_MPa - 1) : NAN);
-    std::cout << fmt::format("peaks: R^2 {:.3f}, AAREP {:.1f} %\n", v.peak_r_squared,
-                             100 * v.peak_aarep);
+          "  {:5g}   {:>8.4g}        {:>8.3e}   {:>8.4g}    {:>8.3e}   {:>+6.1f} %   {:>6.1f} %"
+          "          {:>+6.1f} %\n",
+          p.beta_deg, p.dem_peak_MPa, p.dem_peak_strain, p.model.failure_stress,
+          p.model.failure_strain,
+          p.specimens ? 100 * (p.model.failure_stress / p.dem_peak_MPa - 1) : NAN,
+          100 * p.score.rms_over_peak, 100 * p.score.peak_strain_error);
+    std::cout << fmt::format(
+        "peaks: R^2 {:.3f}, AAREP {:.1f} %; curves: mean RMS {:.1f} % of the peak\n",
+        v.peak_r_squared, 100 * v.peak_aarep, 100 * v.mean_curve_rms);
     for (const calibrate::DemCurve& c : v.runs)
       if (!c.peak_MPa)
         std::cout << fmt::format(

@@ -6,6 +6,6 @@ add_library(rockcal_regress
   src/inversion.cpp
   src/strength_criteria.cpp src/strength_fits.cpp
   src/dynamic_strength.cpp src/dynamic_fit.cpp
-  src/damage_model.cpp)
+  src/damage_model.cpp src/damage_fit.cpp)
 target_include_directories(rockcal_regress PUBLIC include)
 target_link_libraries(rockcal_regress PUBLIC Ceres::ceres NLopt::nlopt)

@@ -3,8 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 namespace rockcal::regress {
 namespace {
@@ -218,6 +222,79 @@ TEST(DamageModel, CurvesForBetaAnd90MinusBetaCoincideWithoutJointStiffness) {
   stiff30.joint_ks = stiff60.joint_ks = 20e3;
   EXPECT_GT(std::fabs(deformation_modulus(stiff30) - deformation_modulus(stiff60)), 10.0);
   EXPECT_LT(deformation_modulus(stiff30), 11.0e3);
+}
+
+}  // namespace
+}  // namespace rockcal::regress
+
+namespace rockcal::regress {
+namespace {
+
+// sigma = E eps exp(-(E eps / F0)^m): the uniaxial damage curve of chosen m and F0.
+std::vector<double> weibull_curve(const std::vector<double>& strain, double E, double m,
+                                  double F0) {
+  std::vector<double> s;
+  for (double e : strain) s.push_back(E * e * std::exp(-std::pow(E * e / F0, m)));
+  return s;
+}
+
+TEST(DamageFit, TheWeibullPartIsRecoveredFromACurveOfChosenMAndF0) {
+  const double E = 11000.0;  // MPa
+  std::vector<double> strain;
+  for (int i = 1; i <= 800; ++i) strain.push_back(1e-5 * i);
+  for (const auto& [m, F0] : {std::pair{4.0, 45.0}, std::pair{5.48, 60.0}, std::pair{2.0, 30.0}}) {
+    const std::vector<double> stress = weibull_curve(strain, E, m, F0);
+    const WeibullFit f = fit_weibull_curve(strain, stress, E);
+    EXPECT_NEAR(f.m / m, 1.0, 1e-3) << m;
+    EXPECT_NEAR(f.F0 / F0, 1.0, 1e-3) << m;
+    EXPECT_LT(f.rms, 1e-3 * *std::max_element(stress.begin(), stress.end())) << m;
+    // The window ends where the stress past the peak has fallen to 80 % of it.
+    const std::size_t n = curve_window(stress);
+    EXPECT_LT(stress[n - 1], 0.8 * *std::max_element(stress.begin(), stress.end()));
+    EXPECT_GE(stress[n - 2], 0.8 * *std::max_element(stress.begin(), stress.end()));
+    // Scatter of +-2 % of the peak (a fixed sequence): still within a few per cent.
+    std::vector<double> noisy = stress;
+    const double peak = *std::max_element(stress.begin(), stress.end());
+    std::uint32_t state = 12345;
+    for (double& s : noisy) {
+      state = state * 1664525u + 1013904223u;
+      s += 0.02 * peak * (double(state >> 8) / double(1u << 24) * 2.0 - 1.0);
+    }
+    const WeibullFit g = fit_weibull_curve(strain, noisy, E);
+    EXPECT_NEAR(g.m / m, 1.0, 0.08) << m;
+    EXPECT_NEAR(g.F0 / F0, 1.0, 0.02) << m;
+  }
+}
+
+TEST(DamageFit, TheModelsOwnUniaxialCurveGivesBackItsMAndF0) {
+  DamageInputs in;  // the thesis' reference case: E 11 GPa, k 0.2, c_j 6 MPa
+  for (const double beta : {0.0, 50.0, 90.0}) {
+    in.beta = beta * std::numbers::pi / 180.0;
+    const DamageParameters p = damage_parameters(in);
+    std::vector<double> strain, stress;
+    for (const DamagePoint& q : damage_curve(in, 2.5 * p.failure_strain, 600))
+      strain.push_back(q.strain), stress.push_back(q.stress);
+    const WeibullFit f = fit_weibull_curve(strain, stress, p.deformation_modulus);
+    EXPECT_NEAR(f.m, 1.0 / std::log(1.0 + in.strain_parameter), 1e-3 * f.m) << beta;
+    EXPECT_NEAR(f.F0 / p.F0, 1.0, 1e-3) << beta;
+  }
+}
+
+TEST(DamageFit, TheCurveScoreSeesAWrongShapeAndAWrongPeakStrain) {
+  const double E = 11000.0;
+  std::vector<double> strain;
+  for (int i = 1; i <= 800; ++i) strain.push_back(1e-5 * i);
+  const std::vector<double> measured = weibull_curve(strain, E, 4.0, 45.0);
+  std::vector<double> grid;
+  for (int i = 1; i <= 400; ++i) grid.push_back(2e-5 * i);
+  const CurveScore same = score_curve(grid, weibull_curve(grid, E, 4.0, 45.0), strain, measured);
+  EXPECT_LT(same.rms_over_peak, 1e-3);
+  EXPECT_NEAR(same.peak_strain_error, 0.0, 0.01);
+  // A steeper turn-over (m 6) of the same F0: the peak strain F0 m^(-1/m) / E is
+  // (6^(-1/6) / 4^(-1/4)) - 1 = 4.95 % later, and the curve misses by several per cent of the peak.
+  const CurveScore steep = score_curve(grid, weibull_curve(grid, E, 6.0, 45.0), strain, measured);
+  EXPECT_GT(steep.rms_over_peak, 0.03);
+  EXPECT_NEAR(steep.peak_strain_error, std::pow(6.0, -1.0 / 6) / std::pow(4.0, -0.25) - 1, 0.01);
 }
 
 }  // namespace

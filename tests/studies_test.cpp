@@ -150,8 +150,14 @@ TEST(Studies, DamageVerificationSetsTheModelOnTheIntactRockBesideTheJaegerStudys
   EXPECT_FALSE(intact.strain.empty());
   EXPECT_DOUBLE_EQ(v.intact_ucs_MPa, *intact.peak_MPa);
   // k from the intact peak: eps_peak = (1 + k) UCS / E.
+  EXPECT_STREQ(v.k_from, "the intact peaks");
   EXPECT_NEAR((1 + v.strain_parameter) * v.intact_ucs_MPa / (v.intact_E_GPa * 1e3),
               *intact.peak_strain, 1e-12);
+  // The least-squares Weibull curve of the intact curve (one specimen: its own) beside it.
+  EXPECT_EQ(v.intact_curve.specimens, 1);
+  ASSERT_GT(v.intact_fit.points, 10);
+  EXPECT_GT(v.intact_fit.m, 0.0);
+  EXPECT_LT(v.intact_fit.rms, 0.1 * v.intact_ucs_MPa);
   ASSERT_EQ(v.angles.size(), 2u);
   // beta 0: the joint across the load does not weaken Jaeger's rock; the model's peak is the
   // intact UCS, at the strain k says (E_beta a little below E: the joint's normal stiffness).
@@ -164,6 +170,17 @@ TEST(Studies, DamageVerificationSetsTheModelOnTheIntactRockBesideTheJaegerStudys
   EXPECT_NEAR(top / 3.61, 1.0, 0.02);
   EXPECT_LT(v.angles[1].dem_peak_MPa, 0.3 * v.intact_ucs_MPa);
   EXPECT_TRUE(std::isfinite(v.peak_aarep));
+  // Each angle's model curve is scored against the DEM's mean curve over its window.
+  for (const DamageAngle& a : v.angles) {
+    EXPECT_EQ(a.dem_curve.specimens, 1);
+    EXPECT_GT(a.score.points, 10);
+    EXPECT_TRUE(std::isfinite(a.score.rms_over_peak));
+  }
+  // With --k, k is the flag's.
+  const DamageVerification given =
+      run_damage_verification(scene, {0.0, 60.0}, 1, "", 2, true, std::nullopt, 0.3, 50);
+  EXPECT_DOUBLE_EQ(given.strain_parameter, 0.3);
+  EXPECT_STREQ(given.k_from, "--k");
 }
 
 }  // namespace

@@ -39,7 +39,38 @@ double mean_of(const std::vector<double>& v) {
   return v.empty() ? std::numeric_limits<double>::quiet_NaN() : sample_mean(v).mean;
 }
 
+double interpolate(const std::vector<double>& x, const std::vector<double>& y, double at) {
+  const auto it = std::upper_bound(x.begin(), x.end(), at);
+  if (it == x.begin()) return y.front();
+  if (it == x.end()) return y.back();
+  const std::size_t i = std::size_t(it - x.begin());
+  const double t = (at - x[i - 1]) / (x[i] - x[i - 1]);
+  return y[i - 1] + t * (y[i] - y[i - 1]);
+}
+
 }  // namespace
+
+MeanCurve mean_curve(const std::vector<const DemCurve*>& curves, int points) {
+  MeanCurve out;
+  double end = std::numeric_limits<double>::infinity();
+  for (const DemCurve* c : curves)
+    if (c->strain.size() >= 2) end = std::min(end, c->strain.back()), ++out.specimens;
+  if (out.specimens == 0 || !(end > 0.0)) return out;
+  for (int i = 1; i <= points; ++i) {
+    const double e = end * i / points;
+    double sum = 0.0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const DemCurve* c : curves) {
+      if (c->strain.size() < 2) continue;
+      const double s = interpolate(c->strain, c->stress_MPa, e);
+      sum += s, lo = std::min(lo, s), hi = std::max(hi, s);
+    }
+    out.strain.push_back(e);
+    out.mean_MPa.push_back(sum / out.specimens);
+    out.low_MPa.push_back(lo);
+    out.high_MPa.push_back(hi);
+  }
+  return out;
+}
 
 DamageVerification run_damage_verification(const Scene& base, const std::vector<double>& betas_deg,
                                            int seeds, const std::string& store_path, int workers,
@@ -88,11 +119,23 @@ DamageVerification run_damage_verification(const Scene& base, const std::vector<
   out.intact_E_GPa = mean_of(E);
   out.intact_nu = mean_of(nu);
   out.intact_ucs_MPa = mean_of(ucs);
-  // k > 0 by the model's own definition (a peak past the elastic line).
-  out.strain_parameter = strain_parameter.value_or(std::max(mean_of(k), 0.01));
+  std::vector<const DemCurve*> intact;
+  for (const DemCurve& c : out.runs)
+    if (std::isnan(c.beta_deg) && c.peak_MPa) intact.push_back(&c);
+  out.intact_curve = mean_curve(intact);
+  out.intact_fit = regress::fit_weibull_curve(out.intact_curve.strain, out.intact_curve.mean_MPa,
+                                              out.intact_E_GPa * 1e3);
+  // k > 0 by the model's own definition (a peak past the elastic line). From the intact peaks:
+  // the extremum method on each DEM curve (the model's curve through its peak, flat there), which
+  // fixes m = 1/ln(1 + k) and F0 = m^(1/m) E eps_peak. The least-squares fit above is a diagnostic:
+  // the DEM's curve turns over more abruptly than any Weibull curve through its pre-peak part.
+  if (strain_parameter)
+    out.strain_parameter = *strain_parameter, out.k_from = "--k";
+  else
+    out.strain_parameter = std::max(mean_of(k), 0.01), out.k_from = "the intact peaks";
   const solver::SmoothJointOptions& joint = base.joints.front();
   out.envelope = envelope.value_or(regress::Joint{joint.cohesion / 1e6, joint.friction_angle});
-  std::vector<double> dem, model;
+  std::vector<double> dem, model, rms;
   for (double b : betas_deg) {
     DamageAngle a;
     a.beta_deg = b;
@@ -119,6 +162,18 @@ DamageVerification run_damage_verification(const Scene& base, const std::vector<
     in.joint_spacing = base.specimen.height;  // one joint per specimen height
     a.model = regress::damage_parameters(in);
     a.curve = regress::damage_curve(in, 2.5 * a.model.failure_strain, points);
+    std::vector<const DemCurve*> at_angle;
+    for (const DemCurve& c : out.runs)
+      if (c.beta_deg == b && c.peak_MPa) at_angle.push_back(&c);
+    a.dem_curve = mean_curve(at_angle);
+    std::vector<double> model_strain, model_stress;
+    for (const regress::DamagePoint& q : a.curve)
+      model_strain.push_back(q.strain), model_stress.push_back(q.stress);
+    if (a.dem_curve.specimens > 0) {
+      a.score = regress::score_curve(model_strain, model_stress, a.dem_curve.strain,
+                                     a.dem_curve.mean_MPa);
+      rms.push_back(a.score.rms_over_peak);
+    }
     if (a.specimens > 0) dem.push_back(a.dem_peak_MPa), model.push_back(a.model.failure_stress);
     out.angles.push_back(std::move(a));
   }
@@ -126,6 +181,7 @@ DamageVerification run_damage_verification(const Scene& base, const std::vector<
     out.peak_r_squared = regress::r_squared(dem, model);
     out.peak_aarep = regress::aarep(dem, model);
   }
+  out.mean_curve_rms = mean_of(rms);
   return out;
 }
 

@@ -2,10 +2,11 @@
 // 5; regress/rock_models.hpp) beside the DEM's for jointed specimens at several joint angles
 // (thesis Fig 5.6: beta = 0, 40, 50, 60, 90). The runs are `rockcal study jaeger`'s (the same
 // scenes, study and stored runs). The model takes what the DEM measured of the intact rock: E,
-// nu and the UCS of the intact specimens, and the strain parameter k from their peaks
-// (eps_peak = (1 + k) UCS / E); the joint's envelope (c_j, phi_j; its direct-shear values, or
-// the joint's micro-parameters) and its stiffness kn, ks over the specimen's height (one joint
-// per height: the spacing delta of eq. 5.23).
+// nu and the UCS of the intact specimens, and the strain parameter k from their peaks by the
+// extremum method (eps_peak = (1 + k) UCS / E, so m = 1/ln(1 + k) and F0 = m^(1/m) E eps_peak);
+// F0 of each angle then follows from its criterion's peak (the same method); the joint's
+// envelope (c_j, phi_j; its direct-shear values, or the joint's micro-parameters) and its stiffness
+// kn, ks over the specimen's height (one joint per height: the spacing delta of eq. 5.23).
 #pragma once
 
 #include <cstdint>
@@ -27,8 +28,18 @@ struct DemCurve {
   std::optional<double> peak_MPa, peak_strain;  // lab values only
 };
 
+// The mean of several specimens' curves on one strain grid (each interpolated; the grid ends at the
+// shortest curve) and, at each strain, the lowest and highest of them: the band.
+struct MeanCurve {
+  std::vector<double> strain, mean_MPa, low_MPa, high_MPa;
+  int specimens = 0;
+};
+MeanCurve mean_curve(const std::vector<const DemCurve*>& curves, int points = 400);
+
 struct DamageAngle {
   double beta_deg = 0.0;
+  MeanCurve dem_curve;          // the DEM's mean curve and band
+  regress::CurveScore score{};  // the model's curve held to dem_curve
   // The DEM: mean peak and its strain over the specimens that measured one.
   double dem_peak_MPa = 0.0, dem_peak_ci95_MPa = 0.0, dem_peak_strain = 0.0;
   int specimens = 0;
@@ -41,11 +52,18 @@ struct DamageVerification {
   std::string study;
   double intact_E_GPa = 0.0, intact_nu = 0.0, intact_ucs_MPa = 0.0, strain_parameter = 0.0;
   int intact_specimens = 0;
+  MeanCurve intact_curve;
+  // The least-squares Weibull curve of the intact mean curve (points 0: no fit), beside the
+  // extremum method's: how far the DEM's curve is from a Weibull shape.
+  regress::WeibullFit intact_fit;
+  const char* k_from = "";  // "--k" or "the intact peaks"
   regress::Joint envelope{0.0, 0.0};
   std::vector<DemCurve> runs;
   std::vector<DamageAngle> angles;
   // The model's peaks against the DEM's over the angles that have both.
   double peak_r_squared = 0.0, peak_aarep = 0.0;
+  // The curves: the mean over the angles of the RMS stress difference over the DEM peak.
+  double mean_curve_rms = 0.0;
 };
 
 // Runs (or reuses) the intact and jointed UCS tests of `base` (its first [[joint]] turned to each

@@ -4,6 +4,7 @@
 // (compression positive), angles in radians.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -153,5 +154,32 @@ double element_strength(const DamageInputs& in, double sigma1, double strain);
 DamagePoint damage_at(const DamageInputs& in, const DamageParameters& p, double strain);
 // sigma_1 (solved where implicit), D and dD/d eps along the strain axis.
 std::vector<DamagePoint> damage_curve(const DamageInputs& in, double max_strain, int points);
+
+// --- The damage model against a measured curve (thesis Fig 5.6) ---------------------------------
+// The points of a measured curve the model is held to: from the start until the stress, past its
+// peak, has fallen to post_peak_fraction of it (all of them if it never does). Returns the count.
+std::size_t curve_window(const std::vector<double>& stress, double post_peak_fraction = 0.8);
+// The uniaxial curve's Weibull part fitted to a measured curve: m and F0 of
+// sigma = E eps exp(-(E eps / F0)^m) (eq. 5.7 at sigma_3 = 0, where F = E eps) that minimise the
+// squared stress misfit over curve_window(), with E the measured modulus. The strain parameter
+// of the extremum method is then k = exp(1/m) - 1 (eq. 5.26). Stresses in any one unit.
+struct WeibullFit {
+  double m = 0.0, F0 = 0.0;
+  double rms = 0.0;  // the fit's RMS stress misfit over the window
+  int points = 0;
+};
+WeibullFit fit_weibull_curve(const std::vector<double>& strain, const std::vector<double>& stress,
+                             double young_modulus, double post_peak_fraction = 0.8);
+// A model curve held to a measured one over curve_window(): the RMS stress difference (the model
+// interpolated at each measured strain; 0 past its last point is not assumed, the window is cut
+// there) over the measured peak, and the model's peak strain against the measured one.
+struct CurveScore {
+  double rms_over_peak = 0.0;
+  double peak_strain_error = 0.0;  // (model - measured) / measured
+  int points = 0;
+};
+CurveScore score_curve(const std::vector<double>& model_strain,
+                       const std::vector<double>& model_stress, const std::vector<double>& strain,
+                       const std::vector<double>& stress, double post_peak_fraction = 0.8);
 
 }  // namespace rockcal::regress
