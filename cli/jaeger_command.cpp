@@ -61,11 +61,13 @@ int execute(const JaegerArgs& a) {
                       {"ci95_MPa", st.intact_ci95_MPa},
                       {"specimens", st.intact_specimens}};
   OutputFile csv(a.out + "/jaeger.csv");
-  csv << "beta_deg,mean_ucs_MPa,ci95_MPa,specimens,normalised_ucs,jaeger,difference_percent\n";
+  csv << "beta_deg,mean_ucs_MPa,ci95_MPa,specimens,normalised_ucs,jaeger,difference_percent,"
+         "paired_normalised,paired_ci95,pairs,mean_joint_slip_mm\n";
   for (const auto& p : st.points) {
     const double diff = p.jaeger > 0 ? 100.0 * (p.normalised - p.jaeger) / p.jaeger : NAN;
     csv << p.beta_deg << ',' << p.mean_ucs_MPa << ',' << p.ci95_MPa << ',' << p.specimens << ','
-        << p.normalised << ',' << p.jaeger << ',' << diff << '\n';
+        << p.normalised << ',' << p.jaeger << ',' << diff << ',' << p.paired_normalised << ','
+        << p.paired_ci95 << ',' << p.pairs << ',' << p.mean_joint_slip_mm << '\n';
     report["points"].push_back(
         {{"beta_deg", p.beta_deg},
          {"mean_ucs_MPa", p.mean_ucs_MPa},
@@ -73,7 +75,12 @@ int execute(const JaegerArgs& a) {
          {"specimens", p.specimens},
          {"normalised_ucs", p.normalised},
          {"jaeger", p.jaeger},
-         {"difference_percent", std::isfinite(diff) ? nlohmann::json(diff) : nlohmann::json()}});
+         {"difference_percent", std::isfinite(diff) ? nlohmann::json(diff) : nlohmann::json()},
+         {"paired_normalised", p.paired_normalised},
+         {"paired_ci95",
+          std::isfinite(p.paired_ci95) ? nlohmann::json(p.paired_ci95) : nlohmann::json()},
+         {"pairs", p.pairs},
+         {"mean_joint_slip_mm", p.mean_joint_slip_mm}});
   }
   csv.close();
   int failed = 0;
@@ -116,12 +123,16 @@ int execute(const JaegerArgs& a) {
         "{:.3g}, {} specimens)\n",
         scene.source, scene.specimen.width_over_d, a.seeds, st.intact_ucs_MPa, st.intact_ci95_MPa,
         st.intact_specimens);
-    std::cout << fmt::format("  {:>5} {:>10} {:>8} {:>11} {:>8} {:>8}\n", "beta", "UCS [MPa]",
-                             "95 % +-", "normalised", "Jaeger", "diff %");
+    std::cout << fmt::format("  {:>5} {:>10} {:>8} {:>11} {:>8} {:>8}  {:>17}  {:>13}\n", "beta",
+                             "UCS [MPa]", "95 % +-", "normalised", "Jaeger", "diff %",
+                             "paired (95 % +-)", "end slip [mm]");
     for (const auto& p : st.points)
-      std::cout << fmt::format("  {:>5g} {:>10.4g} {:>8.3g} {:>11.3f} {:>8.3f} {:>+8.1f}\n",
-                               p.beta_deg, p.mean_ucs_MPa, p.ci95_MPa, p.normalised, p.jaeger,
-                               p.jaeger > 0 ? 100.0 * (p.normalised - p.jaeger) / p.jaeger : NAN);
+      std::cout << fmt::format(
+          "  {:>5g} {:>10.4g} {:>8.3g} {:>11.3f} {:>8.3f} {:>+8.1f}  {:>8.3f} ({:>6.3f})  "
+          "{:>10.4f}\n",
+          p.beta_deg, p.mean_ucs_MPa, p.ci95_MPa, p.normalised, p.jaeger,
+          p.jaeger > 0 ? 100.0 * (p.normalised - p.jaeger) / p.jaeger : NAN, p.paired_normalised,
+          p.paired_ci95, p.mean_joint_slip_mm);
     std::cout << fmt::format("weakest angle: {:g} deg (Jaeger: 45 + phi_j/2 = {:.1f} deg)\n",
                              st.weakest_beta_deg, st.jaeger_weakest_beta_deg);
     for (const auto& r : st.rows)

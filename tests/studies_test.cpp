@@ -135,6 +135,23 @@ TEST(Studies, JaegerStudyNormalisesByTheIntactSpecimensAndPutsJaegerBeside) {
   EXPECT_LT(st.points[1].normalised, 0.3);
   EXPECT_EQ(st.weakest_beta_deg, 60.0);
   EXPECT_NEAR(st.jaeger_weakest_beta_deg, 61.0, 1e-9);
+  // Paired: each seed's jointed UCS over its own intact specimen's (one seed: the same ratio, no
+  // interval yet).
+  for (const JaegerPoint& p : st.points) {
+    EXPECT_EQ(p.pairs, 1);
+    EXPECT_NEAR(p.paired_normalised, p.normalised, 1e-12);
+  }
+  // Two seeds: the paired mean is the mean of the two ratios, with an interval.
+  const JaegerStudy two = run_jaeger_study(scene, {60.0}, 2, "", 2, true);
+  ASSERT_EQ(two.rows.size(), 4u);  // intact 1, 2; 60 deg 1, 2
+  double sum = 0.0;
+  for (const JaegerRow& r : two.rows)
+    if (!std::isnan(r.beta_deg))
+      for (const JaegerRow& i : two.rows)
+        if (std::isnan(i.beta_deg) && i.seed == r.seed) sum += *r.ucs_MPa / *i.ucs_MPa / 2.0;
+  EXPECT_EQ(two.points[0].pairs, 2);
+  EXPECT_NEAR(two.points[0].paired_normalised, sum, 1e-12);
+  EXPECT_GT(two.points[0].paired_ci95, 0.0);
 }
 
 TEST(Studies, DamageVerificationSetsTheModelOnTheIntactRockBesideTheJaegerStudysRuns) {

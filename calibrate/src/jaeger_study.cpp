@@ -90,6 +90,19 @@ JaegerStudy run_jaeger_study(const Scene& base, const std::vector<double>& betas
   for (double b : betas_deg) {
     const SampleMean m = mean_at(b);
     JaegerPoint p{b, m.mean, m.ci95, m.count, 0.0, 0.0};
+    std::vector<double> ratios, slips;
+    for (const JaegerRow& r : out.rows) {
+      if (r.beta_deg != b || !r.ucs_MPa) continue;
+      slips.push_back(r.joint_max_slip_mm);
+      for (const JaegerRow& i : out.rows)
+        if (std::isnan(i.beta_deg) && i.seed == r.seed && i.ucs_MPa)
+          ratios.push_back(*r.ucs_MPa / *i.ucs_MPa);
+    }
+    const SampleMean paired = sample_mean(ratios);
+    p.paired_normalised = paired.count ? paired.mean : 0.0;
+    p.paired_ci95 = paired.ci95;
+    p.pairs = paired.count;
+    p.mean_joint_slip_mm = slips.empty() ? 0.0 : sample_mean(slips).mean;
     if (whole.count > 0 && m.count > 0) {
       p.normalised = m.mean / whole.mean;
       p.jaeger = regress::jaeger_normalised_ucs(b * kDeg, macro, whole.mean);

@@ -29,6 +29,14 @@ struct JaegerPoint {
   int specimens = 0;
   double normalised = 0.0;  // mean UCS over the intact mean UCS
   double jaeger = 0.0;      // Jaeger's normalised UCS at beta (capped at 1)
+  // The same normalisation specimen by specimen: each seed's jointed UCS over its own intact UCS
+  // (the same packing), their mean and its 95 % interval over `pairs` seeds.
+  double paired_normalised = 0.0, paired_ci95 = 0.0;
+  int pairs = 0;
+  // The joint's largest slip at the run's end, mean over the specimens [mm]; it includes the
+  // slip after the peak, where the pieces of a specimen that failed through the rock also move
+  // along the joint.
+  double mean_joint_slip_mm = 0.0;
 };
 
 struct JaegerStudy {
