@@ -3,6 +3,12 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
 #include <vector>
 
 #include "team_shares.hpp"
@@ -100,6 +106,48 @@ TEST(TeamBarrier, NoThreadPassesBeforeAllArriveAndEachSeesTheOthersWrites) {
     }
   }
   for (int t = 0; t < kTeam; ++t) EXPECT_EQ(wrong[std::size_t(t)], 0) << "thread " << t;
+}
+
+TEST(TeamBarrier, NoWakeUpIsLostOverManyUnevenMeetings) {
+  // Two threads meet 250 000 times after uneven work (a fixed pseudo-random count of pauses,
+  // 0-255), so that each is by turns the one that sleeps (the suite's OMP_WAIT_POLICY=passive:
+  // every wait sleeps, ~4 s) and the one that wakes. A lost wake-up leaves both asleep for good:
+  // the watchdog then fails the test instead of letting it hang. The barrier before this one
+  // (std::atomic wait/notify) lost one in a stand-alone build of this loop after 13.8 million
+  // meetings with a second such loop beside it; this one ran 2 x 30 million without. So this test
+  // catches a protocol that loses wake-ups often, not one that loses one in tens of millions.
+  constexpr long kRounds = 250000;
+  TeamBarrier barrier;
+  std::atomic<long> done{0};
+  std::atomic<bool> finished{false};
+  std::thread watchdog([&] {
+    long last = -1;
+    for (int quiet = 0; !finished.load();
+         std::this_thread::sleep_for(std::chrono::milliseconds(100))) {
+      const long now = done.load();
+      quiet = now == last ? quiet + 1 : 0;
+      last = now;
+      if (quiet >= 100) {  // 10 s without a meeting
+        std::fprintf(stderr, "TeamBarrier: both threads asleep after %ld meetings\n", now);
+        std::_Exit(1);
+      }
+    }
+  });
+#pragma omp parallel num_threads(2)
+  {
+    const int me = omp_get_thread_num(), team = omp_get_num_threads();
+    std::uint32_t x = 12345u + std::uint32_t(me);
+    for (long r = 0; r < kRounds; ++r) {
+      x = x * 1664525u + 1013904223u;
+      for (std::uint32_t k = 0; k < (x >> 24); ++k)
+        std::atomic_signal_fence(std::memory_order_seq_cst);
+      barrier.wait(team);
+      if (me == 0) done.store(r + 1, std::memory_order_relaxed);
+    }
+  }
+  finished = true;
+  watchdog.join();
+  EXPECT_EQ(done.load(), kRounds);
 }
 
 }  // namespace

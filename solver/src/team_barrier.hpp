@@ -10,16 +10,37 @@
 // Memory: the last thread to arrive releases the generation every waiting thread acquires, so
 // whatever any thread wrote before the barrier is visible to all after it, as after an OpenMP
 // barrier.
+//
+// Sleeping: a thread about to sleep counts itself in sleepers_ and then looks at the generation
+// again; the last thread to arrive moves the generation and then looks at sleepers_. Both pairs are
+// sequentially consistent, so at least one of the two sees the other's write: the sleeper sees the
+// new generation and does not sleep, or the waker sees the sleeper and wakes it (and a futex wait
+// on a generation that has already moved returns at once). Before, the barrier slept and woke
+// with std::atomic's wait/notify_all after a release store: two two-thread runs of 2026-12-24 hung
+// for good with both threads asleep in it (gdb: one in linear_forces' barrier, one at the step's
+// end), once in some 50 million barriers. libstdc++ 12's notify skips the wake when its waiter
+// count reads zero, and a load after a release store may be ordered before it, which is the likely
+// cause; the protocol here does not depend on it.
 #pragma once
 
 #include <strings.h>
 
 #include <atomic>
+#include <climits>
 #include <cstdlib>
+
+#if defined(__linux__)
+#include <linux/futex.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
 
 namespace rockcal::solver {
 
 class TeamBarrier {
+  static_assert(sizeof(std::atomic<unsigned>) == sizeof(unsigned) &&
+                std::atomic<unsigned>::is_always_lock_free);  // the futex word is the atomic
+
  public:
   TeamBarrier() = default;
   // A copy of a world starts with its own, unused barrier.
@@ -34,16 +55,17 @@ class TeamBarrier {
     const unsigned generation = generation_.load(std::memory_order_acquire);
     if (arrived_.fetch_add(1, std::memory_order_acq_rel) == team - 1) {
       arrived_.store(0, std::memory_order_relaxed);
-      generation_.store(generation + 1, std::memory_order_release);
-      generation_.notify_all();  // no system call when nobody sleeps on it
+      generation_.store(generation + 1, std::memory_order_seq_cst);
+      if (sleepers_.load(std::memory_order_seq_cst) > 0) wake_all();  // no system call otherwise
       return;
     }
     for (int spins = 0, limit = spin_limit(); spins < limit; ++spins) {
       if (generation_.load(std::memory_order_acquire) != generation) return;
       relax();
     }
-    while (generation_.load(std::memory_order_acquire) == generation)
-      generation_.wait(generation, std::memory_order_acquire);
+    sleepers_.fetch_add(1, std::memory_order_seq_cst);
+    while (generation_.load(std::memory_order_seq_cst) == generation) sleep_while(generation);
+    sleepers_.fetch_sub(1, std::memory_order_release);
   }
 
  private:
@@ -57,6 +79,23 @@ class TeamBarrier {
     }();
     return limit;
   }
+  // Sleeps until woken, or returns at once when the generation is no longer `seen`.
+  void sleep_while(unsigned seen) {
+#if defined(__linux__)
+    syscall(SYS_futex, reinterpret_cast<unsigned*>(&generation_), FUTEX_WAIT_PRIVATE, seen, nullptr,
+            nullptr, 0);
+#else
+    generation_.wait(seen, std::memory_order_seq_cst);
+#endif
+  }
+  void wake_all() {
+#if defined(__linux__)
+    syscall(SYS_futex, reinterpret_cast<unsigned*>(&generation_), FUTEX_WAKE_PRIVATE, INT_MAX,
+            nullptr, nullptr, 0);
+#else
+    generation_.notify_all();
+#endif
+  }
   static void relax() {
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_ia32_pause();
@@ -64,6 +103,7 @@ class TeamBarrier {
   }
   alignas(64) std::atomic<int> arrived_{0};
   alignas(64) std::atomic<unsigned> generation_{0};
+  std::atomic<int> sleepers_{0};  // threads in sleep_while() or about to be
 };
 
 }  // namespace rockcal::solver
