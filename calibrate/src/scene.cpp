@@ -52,9 +52,7 @@ template <typename Options>
 void write_key(std::ostream& o, std::span<const solver::OptionField<Options>> fields,
                const Options& options) {
   for (const auto& f : fields)
-    if (f.keyed_when_set) {
-      if (f.value(options) != 0.0) o << ' ' << f.key;
-    } else if (f.keyed) {
+    if (f.keyed) {
       if (f.count)
         o << ' ' << options.*f.count;  // a seed: every digit of the integer
       else

@@ -101,7 +101,6 @@ const OptionField<J> kJoint[] = {
     [] {
       OptionField<J> f{"joint", "areas_tile_joint", "areas_tile_joint", 1.0, 0.0, 1.0, false, true};
       f.flag = &J::areas_tile_joint;
-      f.keyed_when_set = true;
       return f;
     }(),
 };

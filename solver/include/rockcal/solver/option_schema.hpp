@@ -26,9 +26,6 @@ struct OptionField {
   int Options::*integer = nullptr;
   std::uint64_t Options::*count = nullptr;
   bool Options::*flag = nullptr;
-  // A flag added after runs were stored: in the run key only when set, so a scene without it
-  // keeps the key its runs were stored under.
-  bool keyed_when_set = false;
   double value(const Options& o) const {
     return real      ? o.*real
            : integer ? double(o.*integer)
