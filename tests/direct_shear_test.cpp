@@ -54,9 +54,9 @@ std::pair<double, double> envelope(const std::vector<std::pair<double, double>>&
 // Two rigid grain assemblies (every grain beyond 0.05 mm of the joint a grip) slide on one
 // joint: every contact moves as every other, so they all reach their strength in the same step
 // and the envelope's friction is the contacts' own. Its cohesion is c_j times the contacts' area
-// over the joint's length: 1 when the areas tile the joint (measured at w/d 20: c 2.15 MPa, phi
-// 31.8 deg; w/d 30: 2.14 MPa, 31.99 deg), 1.6 with PFC2D's 2 min(R1, R2) (w/d 30: 3.53 MPa,
-// 31.97 deg).
+// over the joint's length: 1 when the areas tile the joint (measured here, w/d 20: c 2.19 MPa,
+// phi 31.19 deg; w/d 30: 2.14 MPa, 31.99 deg), 1.6 with PFC2D's 2 min(R1, R2) (here 3.60 MPa,
+// 31.26 deg; w/d 30: 3.53 MPa, 31.97 deg).
 TEST(DirectShear, BetweenRigidAssembliesTheEnvelopeIsTheContactsOwn) {
   SmoothJointOptions joint;  // c_j 2.2 MPa, phi_j 32 deg
   joint.areas_tile_joint = true;
@@ -100,7 +100,8 @@ TEST(DirectShear, InADeformableBlockTheContactsFailOneAfterAnotherAndTheResidual
     // others, docs/joints.md), so the contacts do not reach their strength at once: with PFC2D's
     // areas, whose cohesion counts 1.6 times over, the peak is c_j + sigma_n tan(phi_j) only
     // roughly (measured 1.04 and 0.93 of it here, 1.10 and 0.94 at w/d 30); with areas that tile
-    // the joint it is below it (0.79 and 0.79 at w/d 30). The residual is exact in both.
+    // the joint it is below it (0.78 and 0.78 here, 0.79 and 0.79 at w/d 30). The residual is
+    // exact in both.
     const double peak = joint.cohesion + sigma_n * tan_phi;
     EXPECT_NEAR(r.peak_stress / peak, 1.0, 0.1) << "sigma_n " << sigma_n;
     EXPECT_NEAR(extra(r, "residual_shear_MPa") * 1e6 / (sigma_n * tan_phi), 1.0, 0.03)
