@@ -11,6 +11,7 @@
 #include "batch_flags.hpp"
 #include "commands.hpp"
 #include "flags.hpp"
+#include "json_number.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
 #include "rockcal/calibrate/confined.hpp"
@@ -28,8 +29,6 @@ struct ConfinedArgs : BatchFlags {
   int seeds = 3;
   std::optional<double> width_over_d;
 };
-
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
 
 int execute(const ConfinedArgs& a) {
   Scene scene = a.scene_path.empty() ? Scene{} : read_scene(a.scene_path);
@@ -79,14 +78,14 @@ int execute(const ConfinedArgs& a) {
   const auto& mc = st.mohr_coulomb;
   const auto& hb = st.hoek_brown;
   const double deg = 180.0 / std::numbers::pi;
-  report["mohr_coulomb"] = {{"cohesion_MPa", number_or_null(mc.cohesion)},
-                            {"friction_angle_deg", number_or_null(mc.friction_angle * deg)},
-                            {"ucs_MPa", number_or_null(mc.ucs)},
-                            {"r2", number_or_null(mc.r2)},
+  report["mohr_coulomb"] = {{"cohesion_MPa", finite_json(mc.cohesion)},
+                            {"friction_angle_deg", finite_json(mc.friction_angle * deg)},
+                            {"ucs_MPa", finite_json(mc.ucs)},
+                            {"r2", finite_json(mc.r2)},
                             {"points", mc.points}};
-  report["hoek_brown"] = {{"sigma_ci_MPa", number_or_null(hb.sigma_ci)},
-                          {"m_i", number_or_null(hb.m_i)},
-                          {"r2", number_or_null(hb.r2)},
+  report["hoek_brown"] = {{"sigma_ci_MPa", finite_json(hb.sigma_ci)},
+                          {"m_i", finite_json(hb.m_i)},
+                          {"r2", finite_json(hb.r2)},
                           {"points", hb.points}};
   write_output_file(a.out + "/confined.json", report.dump(2) + "\n");
   // sigma_1 against sigma_3: the specimens, and both fits.

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "flags.hpp"
+#include "json_number.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
 #include "rockcal/calibrate/damage_verification.hpp"
@@ -15,9 +16,6 @@
 #include "scene_file.hpp"
 
 namespace rockcal::cli {
-namespace {
-nlohmann::json finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
-}  // namespace
 
 void add_damage_verify_flags(CLI::App& c, DamageVerifyFlags& f) {
   c.add_option("--verify", f.scene,
@@ -55,6 +53,10 @@ int run_damage_verify(const DamageVerifyFlags& f, std::optional<std::vector<doub
                                          f.no_progress || json, f.envelope.joint(), k, points);
   make_output_dir(out_dir);
   const double deg = 180.0 / std::numbers::pi;
+  // The extremum method on the intact rock: m = 1/ln(1 + k), F0 = m^(1/m) (1 + k) UCS.
+  const double intact_m = 1.0 / std::log(1.0 + v.strain_parameter);
+  const double intact_F0 =
+      std::pow(intact_m, 1.0 / intact_m) * (1.0 + v.strain_parameter) * v.intact_ucs_MPa;
   OutputFile csv(out_dir + "/damage_verify.csv");
   csv << "source,beta_deg,seed,strain,stress_MPa\n";
   std::vector<Series> plot;
@@ -71,13 +73,11 @@ int run_damage_verify(const DamageVerifyFlags& f, std::optional<std::vector<doub
                       {"specimens", v.intact_specimens}};
   report["strain_parameter_k"] = v.strain_parameter;
   report["k_from"] = v.k_from;
-  report["intact_m"] = 1.0 / std::log(1.0 + v.strain_parameter);
-  report["intact_F0_MPa"] =
-      std::pow(1.0 / std::log(1.0 + v.strain_parameter), std::log(1.0 + v.strain_parameter)) *
-      (1.0 + v.strain_parameter) * v.intact_ucs_MPa;
-  report["intact_curve_fit"] = {{"m", finite(v.intact_fit.m)},
-                                {"F0_MPa", finite(v.intact_fit.F0)},
-                                {"rms_MPa", finite(v.intact_fit.rms)},
+  report["intact_m"] = intact_m;
+  report["intact_F0_MPa"] = intact_F0;
+  report["intact_curve_fit"] = {{"m", finite_json(v.intact_fit.m)},
+                                {"F0_MPa", finite_json(v.intact_fit.F0)},
+                                {"rms_MPa", finite_json(v.intact_fit.rms)},
                                 {"points", v.intact_fit.points},
                                 {"specimens", v.intact_curve.specimens}};
   report["envelope"] = {{"cohesion_MPa", v.envelope.cohesion},
@@ -125,14 +125,14 @@ int run_damage_verify(const DamageVerifyFlags& f, std::optional<std::vector<doub
          {"model_m", p.model.m},
          {"model_F0", p.model.F0},
          {"curve_specimens", p.dem_curve.specimens},
-         {"curve_rms_over_peak", finite(p.score.rms_over_peak)},
-         {"curve_peak_strain_error", finite(p.score.peak_strain_error)},
+         {"curve_rms_over_peak", finite_json(p.score.rms_over_peak)},
+         {"curve_peak_strain_error", finite_json(p.score.peak_strain_error)},
          {"curve_points", p.score.points}});
   }
   csv.close();
   report["peak_r_squared"] = v.peak_r_squared;
   report["peak_aarep_percent"] = 100 * v.peak_aarep;
-  report["mean_curve_rms_over_peak"] = finite(v.mean_curve_rms);
+  report["mean_curve_rms_over_peak"] = finite_json(v.mean_curve_rms);
   write_output_file(out_dir + "/damage_verify.json", report.dump(2) + "\n");
   write_svg_plot(out_dir + "/damage_verify.svg", plot,
                  {"Statistical damage model (dashed) beside the DEM's mean curves and bands",
@@ -140,17 +140,15 @@ int run_damage_verify(const DamageVerifyFlags& f, std::optional<std::vector<doub
   if (json) {
     std::cout << report.dump(2) << "\n";
   } else {
-    // The extremum method on the intact rock: m = 1/ln(1 + k), F0 = m^(1/m) (1 + k) UCS.
-    const double m = 1.0 / std::log(1.0 + v.strain_parameter);
-    const double F0 = std::pow(m, 1.0 / m) * (1.0 + v.strain_parameter) * v.intact_ucs_MPa;
     std::cout << fmt::format(
         "rockcal damage --verify: {} (w/d {:g}, {} seed(s) per angle); intact E {:.4g} GPa, nu "
         "{:.3f}, UCS {:.4g} MPa ({} specimens); k {:.3f} from {}: m {:.3f}, F0 {:.4g} MPa "
         "(least squares on the intact mean curve: m {:.3f}, F0 {:.4g} MPa, RMS {:.3g} MPa); joint "
         "c_j {:.3g} MPa, phi_j {:.1f} deg\n",
         scene.source, scene.specimen.width_over_d, f.seeds, v.intact_E_GPa, v.intact_nu,
-        v.intact_ucs_MPa, v.intact_specimens, v.strain_parameter, v.k_from, m, F0, v.intact_fit.m,
-        v.intact_fit.F0, v.intact_fit.rms, v.envelope.cohesion, v.envelope.friction_angle * deg);
+        v.intact_ucs_MPa, v.intact_specimens, v.strain_parameter, v.k_from, intact_m, intact_F0,
+        v.intact_fit.m, v.intact_fit.F0, v.intact_fit.rms, v.envelope.cohesion,
+        v.envelope.friction_angle * deg);
     std::cout << "   beta   DEM peak [MPa]  at strain   model peak  at strain   diff    curve RMS "
                  "/ peak  peak strain\n";
     for (const calibrate::DamageAngle& p : v.angles)

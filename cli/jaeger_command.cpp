@@ -11,6 +11,7 @@
 #include "batch_flags.hpp"
 #include "commands.hpp"
 #include "flags.hpp"
+#include "json_number.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
 #include "rockcal/calibrate/jaeger_study.hpp"
@@ -77,8 +78,7 @@ int execute(const JaegerArgs& a) {
          {"jaeger", p.jaeger},
          {"difference_percent", std::isfinite(diff) ? nlohmann::json(diff) : nlohmann::json()},
          {"paired_normalised", p.paired_normalised},
-         {"paired_ci95",
-          std::isfinite(p.paired_ci95) ? nlohmann::json(p.paired_ci95) : nlohmann::json()},
+         {"paired_ci95", finite_json(p.paired_ci95)},
          {"pairs", p.pairs},
          {"mean_joint_slip_mm", p.mean_joint_slip_mm}});
   }

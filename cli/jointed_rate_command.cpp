@@ -12,6 +12,7 @@
 #include "batch_flags.hpp"
 #include "commands.hpp"
 #include "flags.hpp"
+#include "json_number.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
 #include "rockcal/calibrate/jointed_rate_study.hpp"
@@ -32,8 +33,6 @@ struct JointedRateArgs : BatchFlags {
   std::optional<double> width_over_d;
   EnvelopeFlags envelope;
 };
-
-nlohmann::json finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
 
 int execute(const JointedRateArgs& a) {
   Scene scene = read_scene(a.scene_path);
@@ -58,10 +57,10 @@ int execute(const JointedRateArgs& a) {
   if (!store_path.empty()) report["store"] = store_path;
   report["envelope"] = {{"cohesion_MPa", st.envelope.cohesion},
                         {"friction_angle_deg", st.envelope.friction_angle * deg}};
-  report["intact_fit"] = {{"A", finite(st.intact.fit.law.A)},
-                          {"B", finite(st.intact.fit.law.B)},
-                          {"C", finite(st.intact.fit.law.C)},
-                          {"r2", finite(st.intact.fit.r2)},
+  report["intact_fit"] = {{"A", finite_json(st.intact.fit.law.A)},
+                          {"B", finite_json(st.intact.fit.law.B)},
+                          {"C", finite_json(st.intact.fit.law.C)},
+                          {"r2", finite_json(st.intact.fit.r2)},
                           {"study", st.intact.name}};
   OutputFile csv(a.out + "/jointed_rate.csv");
   csv << "beta_deg,strain_rate_per_s,mean_ucs_MPa,specimens,normalised_ucs,model,fragments,"
@@ -98,10 +97,10 @@ int execute(const JointedRateArgs& a) {
     for (const auto& r : angle.study.rows) failed += !r.ucs_MPa;
     series.push_back(s);
     report["angles"].push_back({{"beta_deg", angle.beta_deg},
-                                {"A", finite(angle.fit.law.A)},
-                                {"B", finite(angle.fit.law.B)},
-                                {"C", finite(angle.fit.law.C)},
-                                {"r2", finite(angle.fit.r2)},
+                                {"A", finite_json(angle.fit.law.A)},
+                                {"B", finite_json(angle.fit.law.B)},
+                                {"C", finite_json(angle.fit.law.C)},
+                                {"r2", finite_json(angle.fit.r2)},
                                 {"normalised_ucs", angle.normalised},
                                 {"model", angle.predicted},
                                 {"study", angle.study.name}});
@@ -109,8 +108,9 @@ int execute(const JointedRateArgs& a) {
   csv.close();
   for (const auto& r : st.intact.rows) failed += !r.ucs_MPa;
   const auto agreement = [](const calibrate::ModelAgreement& m) {
-    return nlohmann::json{
-        {"r2", finite(m.r2)}, {"aarep_percent", finite(m.aarep_percent)}, {"points", m.points}};
+    return nlohmann::json{{"r2", finite_json(m.r2)},
+                          {"aarep_percent", finite_json(m.aarep_percent)},
+                          {"points", m.points}};
   };
   report["model"] = {{"all", agreement(st.all)}, {"outside_60_90", agreement(st.outside_60_90)}};
   write_output_file(a.out + "/jointed_rate.json", report.dump(2) + "\n");

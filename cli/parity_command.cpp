@@ -18,6 +18,7 @@
 #include "batch_flags.hpp"
 #include "commands.hpp"
 #include "flags.hpp"
+#include "json_number.hpp"
 #include "lab_runs.hpp"
 #include "output_dir.hpp"
 #include "parity_cases.hpp"
@@ -37,8 +38,6 @@ struct ParityArgs : BatchFlags {
   bool quick = false;
   double quick_width_over_d = 20.0;
 };
-
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
 
 int execute(const ParityArgs& a) {
   if (!(a.quick_width_over_d >= 2 && a.quick_width_over_d <= 500))
@@ -112,9 +111,9 @@ int execute(const ParityArgs& a) {
         csv << ",,";
       csv << ',' << s.values.size() << ',' << compute << '\n';
       jc[kProperties[k].result] = {{"pfc2d", c.reference[k]},
-                                   {"mean", number_or_null(s.mean)},
-                                   {"cov", number_or_null(s.cov)},
-                                   {"relative_error", number_or_null(s.relative_error)},
+                                   {"mean", finite_json(s.mean)},
+                                   {"cov", finite_json(s.cov)},
+                                   {"relative_error", finite_json(s.relative_error)},
                                    {"values", s.values}};
       plot[k].label = label;
       plot[k].markers = true;

@@ -11,6 +11,7 @@
 #include "batch_flags.hpp"
 #include "commands.hpp"
 #include "flags.hpp"
+#include "json_number.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
 #include "rockcal/calibrate/rate_study.hpp"
@@ -30,8 +31,6 @@ struct RateArgs : BatchFlags {
   int seeds = 1;
   std::optional<double> width_over_d;
 };
-
-nlohmann::json finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
 
 int execute(const RateArgs& a) {
   Scene scene = a.scene_path.empty() ? Scene{} : read_scene(a.scene_path);
@@ -77,10 +76,10 @@ int execute(const RateArgs& a) {
                               {"wall_seconds", r.wall_seconds},
                               {"message", r.message}});
   }
-  report["fit"] = {{"A", finite(st.fit.law.A)},
-                   {"B", finite(st.fit.law.B)},
-                   {"C", finite(st.fit.law.C)},
-                   {"r2", finite(st.fit.r2)},
+  report["fit"] = {{"A", finite_json(st.fit.law.A)},
+                   {"B", finite_json(st.fit.law.B)},
+                   {"C", finite_json(st.fit.law.C)},
+                   {"r2", finite_json(st.fit.r2)},
                    {"points", st.fit.points}};
   const regress::DynamicLaw thesis;
   report["thesis_fit"] = {{"A", thesis.A}, {"B", thesis.B}, {"C", thesis.C}};

@@ -12,6 +12,7 @@
 #include "batch_flags.hpp"
 #include "commands.hpp"
 #include "flags.hpp"
+#include "json_number.hpp"
 #include "output_dir.hpp"
 #include "plot.hpp"
 #include "rockcal/calibrate/direct_shear.hpp"
@@ -37,7 +38,6 @@ struct ShearArgs : BatchFlags {
 nlohmann::json optional_json(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json();
 }
-nlohmann::json finite_json(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
 
 nlohmann::json envelope_json(const regress::ShearEnvelopeFit& f) {
   return {{"cohesion_MPa", finite_json(f.cohesion)},
